@@ -199,6 +199,78 @@ TEST_P(SchedulerModes, KeyframesTriggerLocalSolvesAndWorkersRun) {
   for (const auto& p : stats.trajectory) EXPECT_NEAR(p.pose.translation().x(), static_cast<double>(p.stamp / ms), 1e-6);
 }
 
+// Re-publishes every tick on its output channel and offers a prediction: what the stereo and IMU plugins do.
+class Relay final : public Plugin {
+ public:
+  static PluginSpec spec() {
+    PluginSpec s;
+    s.channels = {{"in", "CustomData", "ticks"}, {"out", "CustomData", "relayed ticks", true}};
+    return s;
+  }
+  void configure(PluginContext& ctx, const Params&) override {
+    ctx.subscribe(ctx.channel("in"), [&ctx](const Measurement& m) {
+      ctx.publish(std::make_shared<Measurement>(Measurement{m.stamp, ctx.channel("out"), CustomData{"tick", {}}}));
+    });
+    ctx.provide_pose_prediction([](Timestamp t) -> std::optional<Eigen::Isometry3d> {
+      Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+      T.translation().x() = to_seconds(t);
+      return T;
+    });
+  }
+};
+
+// Reads the relayed channel and asks for predictions.
+class Asker final : public Plugin {
+ public:
+  void configure(PluginContext& ctx, const Params&) override {
+    ctx.subscribe("relayed", [this, &ctx](const Measurement& m) {
+      stamps.push_back(m.stamp);
+      if (auto T = ctx.predict_pose(m.stamp)) predicted.push_back(T->translation().x());
+    });
+  }
+  std::vector<Timestamp> stamps;
+  std::vector<double> predicted;
+};
+
+TEST_P(SchedulerModes, PluginOutputsReachSubscribersAndPredictionsAreShared) {
+  FactorGraph graph;
+  Scheduler sched(graph, mode(GetParam()));
+  std::vector<MeasurementPtr> ticks;
+  for (int i = 1; i <= 30; ++i) ticks.push_back(tick("a", i * 100 * ms));
+  sched.add_source("s", std::make_shared<ListSource>(ticks), channels_spec({"a"}), {});
+  auto asker = std::make_shared<Asker>();
+  sched.add_plugin("asker", asker, {}, {});  // registered first: it must not depend on plugin order
+  sched.add_plugin("relay", std::make_shared<Relay>(), Relay::spec(), {}, {{"in", "a"}, {"out", "relayed"}});
+  sched.run();
+  ASSERT_EQ(asker->stamps.size(), 30u);
+  for (std::size_t i = 0; i < 30; ++i) EXPECT_EQ(asker->stamps[i], static_cast<Timestamp>(i + 1) * 100 * ms);
+  ASSERT_EQ(asker->predicted.size(), 30u);
+  EXPECT_DOUBLE_EQ(asker->predicted.back(), 3.0);
+}
+
+TEST(Scheduler, PublishingOnAChannelThatIsNotAnOutputFailsThePluginNotTheRun) {
+  class Rogue final : public Plugin {
+   public:
+    void configure(PluginContext& ctx, const Params&) override {
+      ctx.subscribe("a", [&ctx](const Measurement& m) {
+        ctx.publish(std::make_shared<Measurement>(Measurement{m.stamp, "a", CustomData{}}));
+      });
+    }
+  };
+  FactorGraph graph;
+  Scheduler sched(graph, mode(true));
+  sched.add_source("s", std::make_shared<ListSource>(std::vector<MeasurementPtr>{tick("a", ms), tick("a", 2 * ms)}),
+                   channels_spec({"a"}), {});
+  sched.add_plugin("rogue", std::make_shared<Rogue>(), channels_spec({"a"}), {});
+  auto rec = std::make_shared<Recorder>(std::vector<std::string>{"a"});
+  sched.add_plugin("rec", rec, {}, {});
+  sched.run();
+  EXPECT_EQ(rec->seen.size(), 2u) << "the rogue's message must not be delivered";
+  const auto w = sched.warnings().entries();
+  ASSERT_TRUE(w.count("rogue.failed"));
+  EXPECT_NE(w.at("rogue.failed").first_message.find("not one of its outputs"), std::string::npos);
+}
+
 INSTANTIATE_TEST_SUITE_P(Modes, SchedulerModes, ::testing::Values(true, false),
                          [](const auto& info) { return info.param ? "Deterministic" : "Threaded"; });
 

@@ -95,6 +95,7 @@ struct Scheduler::Impl {
     std::map<std::string, std::string> channels;
     Diagnostics diag;
     std::vector<std::pair<std::string, Callback>> subscriptions;
+    std::set<std::string> outputs;  // channels of the spec's output roles
     std::vector<std::unique_ptr<Worker>> workers;
     std::atomic<bool> failed{false};
     // Threaded mode.
@@ -127,6 +128,14 @@ struct Scheduler::Impl {
       core.recorder.report(name, stamp, T);
     }
     void request_global_optimization() override { core.request_global(); }
+    void provide_pose_prediction(PosePredictor predictor) override { core.set_predictor(std::move(predictor)); }
+    std::optional<Eigen::Isometry3d> predict_pose(Timestamp stamp) const override { return core.predict(stamp); }
+    void publish(MeasurementPtr m) override {
+      if (!m) throw std::invalid_argument(name + ": publish(nullptr)");
+      if (!outputs.count(m->channel))
+        throw std::logic_error(name + ": publish on channel '" + m->channel + "', which is not one of its outputs");
+      core.dispatch(m, false, Clock::now());
+    }
     Diagnostics& diagnostics() override { return diag; }
     bool deterministic() const override { return core.settings.deterministic; }
     const ChannelCalibration& calibration(const std::string& ch) const override {
@@ -163,6 +172,8 @@ struct Scheduler::Impl {
   RunStats stats;
   std::mutex stats_mutex;
   bool running = false;
+  mutable std::mutex predictor_m;
+  std::shared_ptr<const PosePredictor> predictor;
 
   // Deterministic mode: one queue for everything, drained in order.
   std::deque<std::pair<Slot*, Task>> inline_queue;
@@ -295,6 +306,42 @@ struct Scheduler::Impl {
       }
       if (!slot.failed) run_worker_steps(slot, w);
       work.done();
+    }
+  }
+
+  void set_predictor(PosePredictor p) {
+    auto next = p ? std::make_shared<const PosePredictor>(std::move(p)) : nullptr;
+    std::lock_guard lock(predictor_m);
+    predictor = std::move(next);
+  }
+
+  std::optional<Eigen::Isometry3d> predict(Timestamp stamp) const {
+    std::shared_ptr<const PosePredictor> p;
+    {
+      std::lock_guard lock(predictor_m);
+      p = predictor;
+    }
+    // Called outside the lock: the provider takes its own, and may be the caller's own plugin.
+    return p ? (*p)(stamp) : std::nullopt;
+  }
+
+  // Queues m for every subscriber of its channel. Source measurements count against the queue capacity;
+  // plugin outputs do not, so two plugins publishing to each other can never block one another.
+  void dispatch(const MeasurementPtr& m, bool from_source, Clock::time_point due) {
+    for (auto& slot : slots) {
+      for (const auto& [sub_ch, cb] : slot->subscriptions) {
+        if (sub_ch != m->channel) continue;
+        Slot* target = slot.get();
+        const PluginContext::Callback* callback = &cb;
+        post(*target, Task{[target, callback, m] {
+                             const auto t0 = Clock::now();
+                             (*callback)(*m);
+                             target->core.timings.record(target->name + "." + m->channel, ms_since(t0));
+                           },
+                           {},
+                           from_source,
+                           due});
+      }
     }
   }
 
@@ -483,6 +530,7 @@ struct Scheduler::Impl {
     std::set<std::string> published;
     for (auto& s : sources)
       for (const auto& [role, ch] : s->channels) published.insert(ch);
+    for (auto& slot : slots) published.insert(slot->outputs.begin(), slot->outputs.end());
     for (auto& slot : slots) {
       for (const auto& [ch, cb] : slot->subscriptions) {
         if (published.count(ch)) continue;
@@ -543,21 +591,7 @@ struct Scheduler::Impl {
         std::this_thread::sleep_until(due);
       }
       ++stats.measurements;
-      for (auto& slot : slots) {
-        for (const auto& [sub_ch, cb] : slot->subscriptions) {
-          if (sub_ch != ch) continue;
-          Slot* target = slot.get();
-          const PluginContext::Callback* callback = &cb;
-          post(*target, Task{[target, callback, m] {
-                               const auto t0 = Clock::now();
-                               (*callback)(*m);
-                               target->core.timings.record(target->name + "." + m->channel, ms_since(t0));
-                             },
-                             {},
-                             true,
-                             due});
-        }
-      }
+      dispatch(m, true, due);
       if (!threaded()) drain();
       if (progress) progress(recorder.frame_count(), m->stamp);
     }
@@ -608,6 +642,8 @@ void Scheduler::add_plugin(const std::string& instance, std::shared_ptr<Plugin> 
                            const Params& params, const std::map<std::string, std::string>& channels) {
   auto slot =
       std::make_unique<Impl::Slot>(*impl_, instance, std::move(plugin), resolve_channels(instance, spec, channels));
+  for (const auto& c : spec.channels)
+    if (c.output) slot->outputs.insert(slot->channels.at(c.role));
   slot->plugin->configure(*slot, params);
   impl_->slots.push_back(std::move(slot));
 }

@@ -18,7 +18,7 @@
 
 namespace lvio {
 
-inline constexpr std::uint32_t kAbiVersion = 1;
+inline constexpr std::uint32_t kAbiVersion = 2;
 
 enum class PluginKind : std::uint32_t { Plugin = 1, Source = 2 };
 const char* plugin_kind_name(PluginKind k);
@@ -29,6 +29,7 @@ struct ChannelSpec {
   std::string role;
   std::string payload;  // payload_kind() of what travels on it
   std::string description;
+  bool output = false;  // the plugin publishes on it (PluginContext::publish) instead of reading it
 };
 
 struct PluginSpec {
@@ -47,6 +48,9 @@ struct OptimizationEvent {
   bool global = false;
   SolveReport report;
 };
+
+// The body pose T_world_body at a stamp, as one plugin (the IMU, once initialized) can predict it for others.
+using PosePredictor = std::function<std::optional<Eigen::Isometry3d>(Timestamp)>;
 
 // What the core offers a plugin. Valid from configure() until the plugin is destroyed.
 class PluginContext {
@@ -69,6 +73,13 @@ class PluginContext {
   // One output pose per processed frame; stored relative to the newest keyframe so it follows later corrections.
   virtual void report_frame_pose(Timestamp stamp, const Eigen::Isometry3d& T_world_body) = 0;
   virtual void request_global_optimization() = 0;
+  // Motion prediction shared between plugins without them knowing each other: the latest provider wins, nullptr
+  // withdraws. The predictor runs on the asking plugin's thread, so it must guard its own state.
+  virtual void provide_pose_prediction(PosePredictor predictor) = 0;
+  virtual std::optional<Eigen::Isometry3d> predict_pose(Timestamp stamp) const = 0;
+  // Sends a measurement to the subscribers of m->channel, which must be one of this plugin's output roles'
+  // channels. Delivery is queued like any measurement, after the current callback returns.
+  virtual void publish(MeasurementPtr m) = 0;
   virtual Diagnostics& diagnostics() = 0;
   virtual bool deterministic() const = 0;
   // The calibration the sources reported for a channel; throws std::out_of_range naming the channel if none did.
