@@ -1,0 +1,17 @@
+# The preintegration math and the initializer are a static library, so the tests and the benchmark link exactly
+# the code the plugin runs.
+add_library(lvio_imu_math STATIC
+  src/imu_samples.cpp
+  src/preintegration.cpp
+  src/imu_preintegration_factor.cpp)
+target_include_directories(lvio_imu_math PUBLIC src)
+target_link_libraries(lvio_imu_math PUBLIC lvio::core)
+set_target_properties(lvio_imu_math PROPERTIES CXX_VISIBILITY_PRESET hidden)
+
+if(LVIO_BUILD_TESTS)
+  add_executable(test_imu
+    tests/test_euroc_preintegration.cpp
+    tests/test_factor_jacobians.cpp)
+  target_link_libraries(test_imu PRIVATE lvio_imu_math lvio::euroc_reader lvio_test_support GTest::gtest_main)
+  gtest_discover_tests(test_imu PROPERTIES TIMEOUT 120)
+endif()
