@@ -2,11 +2,16 @@
 # the code the plugin runs.
 add_library(lvio_imu_math STATIC
   src/imu_samples.cpp
+  src/initializer.cpp
+  src/pose_predictor.cpp
   src/preintegration.cpp
   src/imu_preintegration_factor.cpp)
 target_include_directories(lvio_imu_math PUBLIC src)
 target_link_libraries(lvio_imu_math PUBLIC lvio::core)
 set_target_properties(lvio_imu_math PROPERTIES CXX_VISIBILITY_PRESET hidden)
+
+lvio_add_plugin(NAME imu SOURCES src/imu_plugin.cpp)
+target_link_libraries(lvio_imu PRIVATE lvio_imu_math)
 
 if(LVIO_BUILD_TESTS)
   add_executable(test_imu

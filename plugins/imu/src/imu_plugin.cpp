@@ -1,0 +1,327 @@
+// The IMU plugin: preintegration factors between keyframes (family "imu"), a gravity-direction variable, the
+// three-step visual-inertial initialization, re-initialization after an IMU gap, bias-triggered re-integration,
+// and the pose prediction other plugins ask for through the core.
+#include <ceres/sphere_manifold.h>
+
+#include <chrono>
+#include <cmath>
+#include <deque>
+#include <optional>
+
+#include "imu_preintegration_factor.hpp"
+#include "imu_samples.hpp"
+#include "initializer.hpp"
+#include "lvio/plugin.hpp"
+#include "pose_predictor.hpp"
+
+namespace lvio::imu {
+namespace {
+
+struct Link {  // one keyframe interval, preintegrated
+  KeyframeId i, j;
+  std::shared_ptr<Preintegration> pre;
+};
+
+struct FactorRecord {
+  FactorId id;
+  Link link;
+};
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+class ImuPlugin final : public Plugin {
+ public:
+  static PluginSpec spec() {
+    PluginSpec s;
+    s.description = "IMU preintegration factors between keyframes, visual-inertial initialization and pose prediction.";
+    s.channels = {{"imu", "imu", "specific force (gravity included) and angular rate in the IMU frame"}};
+    s.params = {
+        ParamSpec::text("noise_from", "calibration",
+                        "noise densities from the channel's calibration when it has them, or always from the params",
+                        {"calibration", "params"}),
+        ParamSpec::real("acc_n", 0.1, "m/s²/√Hz", "accelerometer noise density (KITTI value)", 1e-9, 100),
+        ParamSpec::real("gyr_n", 0.01, "rad/s/√Hz", "gyroscope noise density (KITTI value)", 1e-9, 100),
+        ParamSpec::real("acc_w", 0.001, "m/s³/√Hz", "accelerometer bias random walk (KITTI value)", 1e-12, 100),
+        ParamSpec::real("gyr_w", 1e-4, "rad/s²/√Hz", "gyroscope bias random walk (KITTI value)", 1e-12, 100),
+        ParamSpec::real("gravity", 9.81007, "m/s²", "gravity magnitude", 9.7, 9.9),
+        ParamSpec::real("max_gap", 0.5, "s", "a longer silence between samples is an interruption: re-initialize", 1e-3,
+                        1e3),
+        ParamSpec::integer("init_keyframes", 10, "keyframes", "window of the initialization", 3, 1000),
+        ParamSpec::integer("init_retry_keyframes", 3, "keyframes", "new keyframes before a failed initialization retries",
+                           1, 1000),
+        ParamSpec::real("init_accel_bias_sigma", 0.2, "m/s²", "prior on the accelerometer bias at initialization", 1e-6,
+                        100),
+        ParamSpec::real("init_gyro_bias_sigma", 0.1, "rad/s", "prior on the gyroscope bias at initialization", 1e-6, 100),
+        ParamSpec::real("init_max_accel_residual", 0.5, "m/s²", "largest RMS IMU-vs-vision acceleration mismatch accepted",
+                        1e-6, 100),
+        ParamSpec::real("init_min_excitation", 0.1, "m/s²",
+                        "smallest spread of the specific force accepted while moving (standstill is exempt)", 0, 100),
+        ParamSpec::real("standstill_translation", 0.02, "m", "largest keyframe motion still called standstill", 0, 10),
+        ParamSpec::real("standstill_rotation", 0.02, "rad", "largest keyframe rotation still called standstill", 0, 3),
+        ParamSpec::real("repropagate_accel_bias", 0.1, "m/s²", "accelerometer bias change that triggers re-integration",
+                        0, 100),
+        ParamSpec::real("repropagate_gyro_bias", 0.01, "rad/s", "gyroscope bias change that triggers re-integration", 0,
+                        100),
+    };
+    return s;
+  }
+
+  void configure(PluginContext& ctx, const Params& p) override {
+    ctx_ = &ctx;
+    channel_ = ctx.channel("imu");
+    noise_ = {p.get_double("acc_n"), p.get_double("gyr_n"), p.get_double("acc_w"), p.get_double("gyr_w")};
+    try {
+      const ChannelCalibration& cal = ctx.calibration(channel_);
+      R_body_imu_ = cal.T_body_sensor.rotation();
+      const auto& n = cal.imu;
+      if (p.get_string("noise_from") == "calibration" && n && n->accel_noise_density > 0 && n->gyro_noise_density > 0 &&
+          n->accel_random_walk > 0 && n->gyro_random_walk > 0)
+        noise_ = {n->accel_noise_density, n->gyro_noise_density, n->accel_random_walk, n->gyro_random_walk};
+    } catch (const std::out_of_range&) {
+      ctx.diagnostics().warn("calibration", "no calibration for '" + channel_ +
+                                                "': IMU taken as the body frame, noise from the params");
+    }
+    init_.gravity_magnitude = p.get_double("gravity");
+    init_.accel_bias_sigma = p.get_double("init_accel_bias_sigma");
+    init_.gyro_bias_sigma = p.get_double("init_gyro_bias_sigma");
+    init_.max_accel_residual = p.get_double("init_max_accel_residual");
+    init_.min_excitation = p.get_double("init_min_excitation");
+    init_.standstill_translation = p.get_double("standstill_translation");
+    init_.standstill_rotation = p.get_double("standstill_rotation");
+    max_gap_ = from_seconds(p.get_double("max_gap"));
+    init_keyframes_ = static_cast<std::size_t>(p.get_int("init_keyframes"));
+    retry_after_ = p.get_int("init_retry_keyframes");
+    reprop_ba_ = p.get_double("repropagate_accel_bias");
+    reprop_bg_ = p.get_double("repropagate_gyro_bias");
+    FamilyOptions family;  // no robust loss: the IMU has no outliers a kernel should hide
+    ctx.graph().register_family("imu", family);
+    ctx.subscribe(channel_, [this](const Measurement& m) { on_sample(m); });
+  }
+
+  void on_keyframe(const KeyframeEvent& ev) override {
+    pending_.push_back(ev);
+    process_pending();
+  }
+
+  void on_optimized(const OptimizationEvent& ev) override {
+    if (!initialized_ || ev.global) return;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (auto& rec : factors_) {
+      const auto kf = ctx_->graph().keyframe(rec.link.i);
+      if (!kf) continue;
+      const Preintegration& pre = *rec.link.pre;
+      if ((kf->accel_bias - pre.linearized_ba()).norm() <= reprop_ba_ &&
+          (kf->gyro_bias - pre.linearized_bg()).norm() <= reprop_bg_)
+        continue;
+      // The factor in the graph is shared with a solve that may be running: replace it, never mutate it.
+      auto fresh = std::make_shared<Preintegration>(pre);
+      fresh->repropagate(kf->accel_bias, kf->gyro_bias);
+      ctx_->graph().remove_factor(rec.id);
+      rec.link.pre = fresh;
+      rec.id = add_factor(rec.link);
+      ctx_->diagnostics().count("repropagations");
+    }
+    ctx_->diagnostics().record_time("repropagate", ms_since(t0));
+  }
+
+ private:
+  void on_sample(const Measurement& m) {
+    const auto* s = std::get_if<ImuSample>(&m.payload);
+    // The core drops these already; a plugin that integrates them would be poisoned for good, so check again.
+    if (!s || !s->accel.allFinite() || !s->gyro.allFinite() || (!samples_.empty() && m.stamp <= samples_.back().t)) {
+      ctx_->diagnostics().count("dropped_samples");
+      return;
+    }
+    if (!samples_.empty() && m.stamp - samples_.back().t > max_gap_) on_gap(m.stamp);
+    const StampedSample body{m.stamp, R_body_imu_ * s->accel, R_body_imu_ * s->gyro};
+    samples_.push_back(body);
+    if (samples_.size() == 1) segment_start_ = m.stamp;
+    if (predictor_) predictor_->add_sample(body);
+    ctx_->diagnostics().count("samples");
+    process_pending();
+    trim();
+  }
+
+  // No factor may span an interruption: the chain restarts after it and the initialization runs again.
+  void on_gap(Timestamp resume) {
+    ctx_->diagnostics().count("gaps");
+    ctx_->diagnostics().warn("gap", "IMU silent for " + std::to_string(to_seconds(resume - samples_.back().t)) +
+                                        " s at t=" + std::to_string(to_seconds(samples_.back().t)) +
+                                        ": re-initializing");
+    while (!pending_.empty() && pending_.front().stamp < resume) {
+      ctx_->diagnostics().count("unlinked_keyframes");
+      pending_.pop_front();
+    }
+    samples_.clear();
+    last_kf_.reset();
+    window_.clear();
+    factors_.clear();
+    if (initialized_) {
+      initialized_ = false;
+      ctx_->provide_pose_prediction(nullptr);
+      predictor_.reset();
+      ctx_->diagnostics().set_health(Health::Degraded, "IMU interrupted: waiting for re-initialization");
+    }
+  }
+
+  void process_pending() {
+    while (!pending_.empty() && !samples_.empty() && pending_.front().stamp <= samples_.back().t) {
+      handle_keyframe(pending_.front());
+      pending_.pop_front();
+    }
+  }
+
+  // Samples before the last processed keyframe are needed no more (one is kept to interpolate its stamp).
+  void trim() {
+    if (!last_kf_) return;
+    while (samples_.size() > 1 && samples_[1].t <= last_kf_->stamp) samples_.pop_front();
+  }
+
+  void handle_keyframe(const KeyframeEvent& ev) {
+    if (ev.stamp < segment_start_ || !last_kf_) {  // the first keyframe of a segment only opens the chain
+      if (ev.stamp >= segment_start_) last_kf_ = ev;
+      return;
+    }
+    const KeyframeEvent prev = *last_kf_;
+    last_kf_ = ev;
+    const auto ki = ctx_->graph().keyframe(prev.id);
+    if (!ki || ev.stamp <= prev.stamp) return;
+    const auto t0 = std::chrono::steady_clock::now();
+    auto pre = preintegrate(samples_, prev.stamp, ev.stamp, initialized_ ? ki->accel_bias : Eigen::Vector3d::Zero(),
+                            initialized_ ? ki->gyro_bias : Eigen::Vector3d::Zero(), noise_);
+    ctx_->diagnostics().record_time("preintegrate", ms_since(t0));
+    if (!pre) return ctx_->diagnostics().count("unlinked_keyframes");
+    Link link{prev.id, ev.id, std::make_shared<Preintegration>(std::move(*pre))};
+    if (!initialized_) {
+      window_.push_back(link);
+      ++links_since_attempt_;
+      return try_initialize();
+    }
+    remember(link, add_factor(link));
+    propagate_into(link);
+    predictor_->rebase(ev.id, ev.stamp);
+  }
+
+  // Step 3 of the initialization hands this state to the VIO; afterwards every new keyframe starts from the
+  // IMU's propagation of velocity and biases (the pose stays the vision's).
+  void propagate_into(const Link& link) {
+    const auto si = ctx_->graph().keyframe(link.i);
+    auto sj = ctx_->graph().keyframe(link.j);
+    if (!si || !sj) return;
+    const NavState e = link.pre->predict({si->rotation, si->position, si->velocity}, si->accel_bias, si->gyro_bias,
+                                         gravity());
+    sj->velocity = e.v;
+    sj->accel_bias = si->accel_bias;
+    sj->gyro_bias = si->gyro_bias;
+    ctx_->graph().set_keyframe_state(*sj);
+  }
+
+  void try_initialize() {
+    while (window_.size() + 1 > init_keyframes_) window_.pop_front();
+    if (window_.size() + 1 < init_keyframes_) return;
+    if (attempts_ > 0 && links_since_attempt_ < retry_after_) return;
+    ++attempts_;
+    links_since_attempt_ = 0;
+    ctx_->diagnostics().count("init_attempts");
+    std::vector<InitKeyframe> kfs;
+    std::vector<Preintegration> pres;
+    for (std::size_t k = 0; k <= window_.size(); ++k) {
+      const auto s = ctx_->graph().keyframe(k < window_.size() ? window_[k].i : window_.back().j);
+      if (!s) {  // a keyframe was removed under us: start collecting again
+        window_.clear();
+        return;
+      }
+      kfs.push_back({s->stamp, s->rotation, s->position});
+      if (k < window_.size()) pres.push_back(*window_[k].pre);
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    InitResult r = initialize(kfs, std::move(pres), init_);
+    ctx_->diagnostics().record_time("initialization", ms_since(t0));
+    if (!r.ok) {
+      ctx_->diagnostics().count("init_failures");
+      ctx_->diagnostics().warn("init", "initialization attempt " + std::to_string(attempts_) + " failed: " + r.reason +
+                                           "; retrying after " + std::to_string(retry_after_) + " more keyframes");
+      return;
+    }
+    hand_over(r);
+  }
+
+  void hand_over(const InitResult& r) {
+    FactorGraph& g = ctx_->graph();
+    const Eigen::Vector3d dir = r.gravity.normalized();
+    if (!gravity_) {
+      gravity_ = g.add_variable("imu.gravity_direction", {dir.x(), dir.y(), dir.z()},
+                                std::make_shared<ceres::SphereManifold<3>>());
+    } else {
+      g.set_variable_value(*gravity_, {dir.x(), dir.y(), dir.z()});
+    }
+    for (std::size_t k = 0; k <= window_.size(); ++k) {
+      auto s = g.keyframe(k < window_.size() ? window_[k].i : window_.back().j);
+      if (!s) continue;
+      s->velocity = r.velocities[k];
+      s->accel_bias = r.accel_biases[k];
+      s->gyro_bias = r.gyro_biases[k];
+      g.set_keyframe_state(*s);
+    }
+    for (std::size_t k = 0; k < window_.size(); ++k) {
+      Link link{window_[k].i, window_[k].j, std::make_shared<Preintegration>(r.preintegrations[k])};
+      remember(link, add_factor(link));
+    }
+    initialized_ = true;
+    ctx_->diagnostics().count("initialized");
+    ctx_->diagnostics().set_health(Health::Ok, "");
+    predictor_ = std::make_shared<PosePredictor>(g, *gravity_, init_.gravity_magnitude, max_gap_);
+    for (const auto& s : samples_) predictor_->add_sample(s);
+    predictor_->rebase(window_.back().j, last_kf_->stamp);
+    window_.clear();
+    std::shared_ptr<PosePredictor> pred = predictor_;
+    ctx_->provide_pose_prediction([pred](Timestamp t) { return pred->predict(t); });
+  }
+
+  FactorId add_factor(const Link& link) {
+    const auto kf = [](KeyframeId id, StateBlock b) { return VariableRef::keyframe(id, b); };
+    using SB = StateBlock;
+    return ctx_->graph().add_factor(
+        "imu", std::make_shared<ImuPreintegrationFactor>(link.pre, init_.gravity_magnitude),
+        {kf(link.i, SB::Rotation), kf(link.i, SB::Position), kf(link.i, SB::Velocity), kf(link.i, SB::AccelBias),
+         kf(link.i, SB::GyroBias), kf(link.j, SB::Rotation), kf(link.j, SB::Position), kf(link.j, SB::Velocity),
+         kf(link.j, SB::AccelBias), kf(link.j, SB::GyroBias), VariableRef::variable(*gravity_)});
+  }
+
+  // Only factors whose first keyframe can still be free in a local solve are worth re-integrating.
+  void remember(const Link& link, FactorId id) {
+    ctx_->diagnostics().count("factors");
+    factors_.push_back({id, link});
+    while (factors_.size() > static_cast<std::size_t>(ctx_->graph().settings().window_size) + 2) factors_.pop_front();
+  }
+
+  Eigen::Vector3d gravity() const {
+    const auto d = ctx_->graph().variable_value(*gravity_);
+    return init_.gravity_magnitude * Eigen::Vector3d((*d)[0], (*d)[1], (*d)[2]);
+  }
+
+  PluginContext* ctx_ = nullptr;
+  std::string channel_;
+  NoiseDensities noise_;
+  InitSettings init_;
+  Eigen::Matrix3d R_body_imu_ = Eigen::Matrix3d::Identity();
+  Timestamp max_gap_ = 0, segment_start_ = 0;
+  std::size_t init_keyframes_ = 10;
+  std::int64_t retry_after_ = 3, attempts_ = 0, links_since_attempt_ = 0;
+  double reprop_ba_ = 0.1, reprop_bg_ = 0.01;
+  bool initialized_ = false;
+  std::deque<StampedSample> samples_;
+  std::deque<KeyframeEvent> pending_;
+  std::optional<KeyframeEvent> last_kf_;
+  std::deque<Link> window_;
+  std::deque<FactorRecord> factors_;
+  std::optional<VariableId> gravity_;
+  std::shared_ptr<PosePredictor> predictor_;
+};
+
+}  // namespace
+}  // namespace lvio::imu
+
+LVIO_EXPORT_PLUGIN(lvio::imu::ImuPlugin, "imu")

@@ -1,0 +1,53 @@
+#include "pose_predictor.hpp"
+
+namespace lvio::imu {
+
+PosePredictor::PosePredictor(FactorGraph& graph, VariableId gravity, double gravity_magnitude,
+                             Timestamp max_extrapolation)
+    : graph_(graph), gravity_(gravity), g_(gravity_magnitude), max_extrapolation_(max_extrapolation) {}
+
+void PosePredictor::rebase(KeyframeId id, Timestamp stamp) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  base_ = id;
+  base_stamp_ = stamp;
+  // Keep one sample at or before the base so the interval's start can be interpolated.
+  while (samples_.size() > 1 && samples_[1].t <= stamp) samples_.pop_front();
+}
+
+void PosePredictor::add_sample(const StampedSample& s) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  samples_.push_back(s);
+  // Bounded even if keyframes stop coming (vision lost): ten minutes at 200 Hz, after which the start of the
+  // interval is gone and predict() declines rather than growing memory without end.
+  if (samples_.size() > 120000) samples_.pop_front();
+}
+
+std::optional<Eigen::Isometry3d> PosePredictor::predict(Timestamp t) const {
+  std::deque<StampedSample> samples;
+  KeyframeId base;
+  Timestamp base_stamp;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (samples_.empty() || t < base_stamp_ || t - samples_.back().t > max_extrapolation_) return std::nullopt;
+    samples = samples_;
+    base = base_;
+    base_stamp = base_stamp_;
+  }
+  const auto kf = graph_.keyframe(base);
+  const auto dir = graph_.variable_value(gravity_);
+  if (!kf || !dir || dir->size() != 3) return std::nullopt;
+  if (t == base_stamp) return kf->pose();
+  // Beyond the last sample the motion is extrapolated with that sample held (zero-order hold).
+  if (samples.back().t < t) samples.push_back({t, samples.back().acc, samples.back().gyr});
+  NoiseDensities unused;  // the covariance is not needed here, only the deltas
+  const auto pre = preintegrate(samples, base_stamp, t, kf->accel_bias, kf->gyro_bias, unused);
+  if (!pre) return std::nullopt;
+  const Eigen::Vector3d g = g_ * Eigen::Vector3d((*dir)[0], (*dir)[1], (*dir)[2]);
+  const NavState e = pre->predict({kf->rotation, kf->position, kf->velocity}, kf->accel_bias, kf->gyro_bias, g);
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = e.q.toRotationMatrix();
+  T.translation() = e.p;
+  return T;
+}
+
+}  // namespace lvio::imu

@@ -1,0 +1,35 @@
+#pragma once
+// The pose prediction the IMU offers other plugins (PluginContext::provide_pose_prediction): the latest keyframe's
+// optimized state, read from the graph at call time, propagated with the samples since. Calls come from other
+// plugins' threads, so everything here is behind its own mutex; the graph is only called with that mutex released.
+#include <deque>
+#include <mutex>
+#include <optional>
+
+#include "imu_samples.hpp"
+#include "lvio/factor_graph.hpp"
+
+namespace lvio::imu {
+
+class PosePredictor {
+ public:
+  PosePredictor(FactorGraph& graph, VariableId gravity, double gravity_magnitude, Timestamp max_extrapolation);
+
+  // Propagate from this keyframe from now on; samples before its stamp are dropped.
+  void rebase(KeyframeId id, Timestamp stamp);
+  void add_sample(const StampedSample& s);
+  // T_world_body at t; nullopt before the base keyframe, or further than max_extrapolation past the last sample.
+  std::optional<Eigen::Isometry3d> predict(Timestamp t) const;
+
+ private:
+  FactorGraph& graph_;
+  const VariableId gravity_;
+  const double g_;
+  const Timestamp max_extrapolation_;
+  mutable std::mutex mutex_;
+  KeyframeId base_ = 0;
+  Timestamp base_stamp_ = 0;
+  std::deque<StampedSample> samples_;  // from the last one at or before base_stamp_
+};
+
+}  // namespace lvio::imu
