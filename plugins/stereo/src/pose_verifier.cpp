@@ -1,0 +1,64 @@
+#include "pose_verifier.hpp"
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core/eigen.hpp>
+
+namespace lvio::stereo {
+
+std::optional<PnpResult> PoseVerifier::solve(const std::vector<Eigen::Vector3d>& world,
+                                             const std::vector<Eigen::Vector2d>& pixels, const PinholeK& k,
+                                             const Eigen::Isometry3d& T_world_cam_guess) const {
+  if (world.size() < 6 || world.size() != pixels.size()) return std::nullopt;
+  std::vector<cv::Point3d> obj(world.size());
+  std::vector<cv::Point2d> img(world.size());
+  for (std::size_t i = 0; i < world.size(); ++i) {
+    obj[i] = {world[i].x(), world[i].y(), world[i].z()};
+    img[i] = {pixels[i].x(), pixels[i].y()};
+  }
+  const cv::Matx33d K(k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1);
+  const Eigen::Isometry3d guess = T_world_cam_guess.inverse();
+  cv::Mat R, rvec, tvec;
+  cv::eigen2cv(Eigen::Matrix3d(guess.rotation()), R);
+  cv::Rodrigues(R, rvec);
+  cv::eigen2cv(Eigen::Vector3d(guess.translation()), tvec);
+  std::vector<int> inliers;
+  // The prediction is good to a few pixels, so iterative PnP from it converges where minimal solvers would need
+  // many more samples to find the same consensus.
+  if (!cv::solvePnPRansac(obj, img, K, cv::noArray(), rvec, tvec, true, o_.iterations,
+                          static_cast<float>(o_.reprojection), o_.confidence, inliers, cv::SOLVEPNP_ITERATIVE) ||
+      inliers.size() < 6)
+    return std::nullopt;
+  std::vector<cv::Point3d> in_obj;
+  std::vector<cv::Point2d> in_img;
+  for (int i : inliers) {
+    in_obj.push_back(obj[static_cast<std::size_t>(i)]);
+    in_img.push_back(img[static_cast<std::size_t>(i)]);
+  }
+  cv::solvePnPRefineLM(in_obj, in_img, K, cv::noArray(), rvec, tvec);
+
+  cv::Rodrigues(rvec, R);
+  Eigen::Matrix3d Re;
+  Eigen::Vector3d te;
+  cv::cv2eigen(R, Re);
+  cv::cv2eigen(tvec, te);
+  Eigen::Isometry3d T_cam_world = Eigen::Isometry3d::Identity();
+  T_cam_world.linear() = Re;
+  T_cam_world.translation() = te;
+
+  PnpResult r;
+  r.T_world_cam = T_cam_world.inverse();
+  r.inlier.assign(world.size(), false);
+  const double max2 = o_.reprojection * o_.reprojection;
+  for (std::size_t i = 0; i < world.size(); ++i) {
+    const Eigen::Vector3d P = T_cam_world * world[i];
+    if (P.z() <= 0) continue;
+    const Eigen::Vector2d u(k.fx * P.x() / P.z() + k.cx, k.fy * P.y() / P.z() + k.cy);
+    if ((u - pixels[i]).squaredNorm() <= max2) {
+      r.inlier[i] = true;
+      ++r.inliers;
+    }
+  }
+  return r;
+}
+
+}  // namespace lvio::stereo

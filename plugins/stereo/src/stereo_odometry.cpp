@@ -1,0 +1,119 @@
+#include "stereo_odometry.hpp"
+
+#include "lvio/diagnostics.hpp"
+
+namespace lvio::stereo {
+
+StereoOdometry::StereoOdometry(PluginContext& ctx, const StereoRig& rig, OdometryOptions o)
+    : ctx_(ctx), rig_(rig), o_(o), klt_(o.klt), orb_(o.orb), stereo_(rig_, klt_, o.stereo), pnp_(o.pnp) {}
+
+Eigen::Isometry3d StereoOdometry::predict(Timestamp stamp, bool* from_predictor) const {
+  if (auto p = ctx_.predict_pose(stamp)) {
+    *from_predictor = true;
+    return *p;
+  }
+  *from_predictor = false;
+  if (frames_.empty()) return Eigen::Isometry3d::Identity();
+  const FramePose& b = frames_.back();
+  if (frames_.size() < 2) return b.T_world_body;
+  // Constant velocity in the body frame: the last frame-to-frame motion, scaled to this frame's interval.
+  const FramePose& a = frames_[frames_.size() - 2];
+  const double span = to_seconds(b.stamp - a.stamp);
+  if (span <= 0) return b.T_world_body;
+  const double s = to_seconds(stamp - b.stamp) / span;
+  const Eigen::Isometry3d delta = a.T_world_body.inverse() * b.T_world_body;
+  const Eigen::AngleAxisd aa(delta.rotation());
+  Eigen::Isometry3d scaled = Eigen::Isometry3d::Identity();
+  scaled.linear() = Eigen::AngleAxisd(aa.angle() * s, aa.axis()).toRotationMatrix();
+  scaled.translation() = delta.translation() * s;
+  return b.T_world_body * scaled;
+}
+
+void StereoOdometry::track(const Pyramid& pyramid, const Eigen::Isometry3d& T_world_body_pred) {
+  ScopedTimer t(ctx_.diagnostics(), "track");
+  const Eigen::Isometry3d T_cam_world = (T_world_body_pred * rig_.T_body_left).inverse();
+  std::vector<cv::Point2f> from, to;
+  from.reserve(tracks_.size());
+  to.reserve(tracks_.size());
+  for (const Track& tr : tracks_) {
+    from.push_back(tr.pixel);
+    // Seeding at the landmark's predicted projection keeps KLT in its basin under fast motion; where the
+    // projection is off-image the previous position is the better guess.
+    cv::Point2f seed = tr.pixel;
+    if (const Landmark* l = map_.find(tr.landmark)) {
+      if (auto p = rig_.left.project(T_cam_world * l->world); p && rig_.left.in_image(*p))
+        seed = cv::Point2f(static_cast<float>(p->x()), static_cast<float>(p->y()));
+    }
+    to.push_back(seed);
+  }
+  std::vector<unsigned char> ok;
+  klt_.track(previous_, pyramid, from, to, ok);
+  std::vector<Track> kept;
+  for (std::size_t i = 0; i < tracks_.size(); ++i)
+    if (ok[i] && map_.find(tracks_[i].landmark)) kept.push_back({tracks_[i].landmark, to[i]});
+  tracks_ = std::move(kept);
+  ctx_.diagnostics().count("tracked_points", static_cast<std::int64_t>(tracks_.size()));
+}
+
+std::optional<Eigen::Isometry3d> StereoOdometry::verify(const Eigen::Isometry3d& T_world_body_pred) {
+  ScopedTimer t(ctx_.diagnostics(), "pnp");
+  std::vector<Eigen::Vector3d> world;
+  std::vector<Eigen::Vector2d> pixels;
+  for (const Track& tr : tracks_) {
+    world.push_back(map_.find(tr.landmark)->world);
+    pixels.push_back(rig_.left.ideal_pixel(rig_.left.unproject({tr.pixel.x, tr.pixel.y})));
+  }
+  last_inliers_ = 0;
+  const auto r = pnp_.solve(world, pixels, rig_.left.k(), T_world_body_pred * rig_.T_body_left);
+  if (!r) return std::nullopt;
+  std::vector<Track> kept;
+  for (std::size_t i = 0; i < tracks_.size(); ++i)
+    if (r->inlier[i]) kept.push_back(tracks_[i]);
+  tracks_ = std::move(kept);
+  last_inliers_ = r->inliers;
+  ctx_.diagnostics().count("pnp_inliers", r->inliers);
+  return r->T_world_cam * rig_.T_body_left.inverse();
+}
+
+void StereoOdometry::remember(Timestamp stamp, const Eigen::Isometry3d& T_world_body) {
+  frames_.push_back({stamp, T_world_body});
+  while (frames_.size() > 3) frames_.pop_front();
+}
+
+void StereoOdometry::lose_tracking(Timestamp stamp, const char* why) {
+  ctx_.diagnostics().count("tracking_losses");
+  ctx_.diagnostics().warn("tracking_lost", "tracking lost at t = " + std::to_string(to_seconds(stamp)) + " s (" +
+                                               why + "); re-initializing from the stereo pair");
+  tracks_.clear();
+  initialized_ = false;
+}
+
+void StereoOdometry::on_frame(Timestamp stamp, const cv::Mat& left, const cv::Mat& right) {
+  ScopedTimer total(ctx_.diagnostics(), "frame");
+  ctx_.diagnostics().count("frames");
+  Pyramid pyramid = klt_.pyramid(left);
+  const Eigen::Isometry3d T_pred = predict(stamp, &predictor_active_);
+  Eigen::Isometry3d T = T_pred;
+  if (initialized_) {
+    track(pyramid, T_pred);
+    std::optional<Eigen::Isometry3d> verified;
+    if (static_cast<int>(tracks_.size()) > o_.min_tracked) verified = verify(T_pred);
+    if (verified && last_inliers_ > o_.min_tracked) {
+      T = *verified;
+    } else {
+      lose_tracking(stamp, verified ? "too few PnP inliers" : "too few tracked points");
+    }
+  }
+  remember(stamp, T);
+  if (!initialized_) {
+    // A restart keyframe at the predicted pose; without a predictor the new segment is its own gauge.
+    initialized_ = make_keyframe(stamp, T, pyramid, left, right, true);
+  } else if (last_inliers_ < o_.keyframe_min_inliers ||
+             to_seconds(stamp - last_keyframe_stamp_) >= o_.keyframe_max_interval - 1e-3) {
+    make_keyframe(stamp, T, pyramid, left, right, false);
+  }
+  ctx_.report_frame_pose(stamp, T);
+  previous_ = std::move(pyramid);
+}
+
+}  // namespace lvio::stereo

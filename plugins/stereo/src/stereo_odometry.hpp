@@ -1,0 +1,107 @@
+#pragma once
+// The stereo plugin's state machine: per frame, KLT tracking seeded by the predicted pose and PnP verification;
+// per keyframe, ORB features, left-right triangulation, descriptor re-finding and the visual factors in the core
+// graph; after each solve, the map refreshed from the graph and outlier observations dropped.
+#include <deque>
+#include <optional>
+
+#include "camera_model.hpp"
+#include "feature_extractor.hpp"
+#include "klt_tracker.hpp"
+#include "landmark_map.hpp"
+#include "lvio/plugin.hpp"
+#include "pose_verifier.hpp"
+#include "stereo_matcher.hpp"
+
+namespace lvio::stereo {
+
+struct OdometryOptions {
+  KltOptions klt;
+  OrbOptions orb;
+  StereoOptions stereo;
+  PnpOptions pnp;
+  int min_tracked = 20;              // points; at or below this tracking is lost
+  int keyframe_min_inliers = 120;    // points
+  double keyframe_max_interval = 1;  // s
+  double sigma_px = 1.0;             // px, standard deviation of a visual measurement
+  double min_feature_distance = 12;  // px between a new feature and any tracked point
+  double refind_radius = 15;         // px around a landmark's projection
+  int refind_max_hamming = 50;       // bits
+  double refind_ratio = 0.8;
+  double max_residual_px = 3.0;      // px, observations worse than this after a solve are dropped
+  bool right_factors = true;         // right-camera factors at observing keyframes
+  int grid_rows = 4, grid_cols = 12;
+};
+
+class StereoOdometry {
+ public:
+  StereoOdometry(PluginContext& ctx, const StereoRig& rig, OdometryOptions o);
+  void on_frame(Timestamp stamp, const cv::Mat& left, const cv::Mat& right);
+  void on_optimized();
+
+  // For tests and diagnostics.
+  std::size_t tracked() const { return tracks_.size(); }
+  std::size_t landmarks() const { return map_.size(); }
+  int last_inliers() const { return last_inliers_; }
+  bool lost() const { return !initialized_; }
+
+ private:
+  struct Track {
+    LandmarkId landmark;
+    cv::Point2f pixel;
+  };
+  struct FramePose {
+    Timestamp stamp;
+    Eigen::Isometry3d T_world_body;
+  };
+  struct NewPoint {
+    cv::Point2f pixel;
+    StereoMatch match;
+    cv::Mat descriptor;
+  };
+
+  // stereo_odometry.cpp: the per-frame path.
+  Eigen::Isometry3d predict(Timestamp stamp, bool* from_predictor) const;
+  void track(const Pyramid& pyramid, const Eigen::Isometry3d& T_world_body_pred);
+  std::optional<Eigen::Isometry3d> verify(const Eigen::Isometry3d& T_world_body_pred);
+  void remember(Timestamp stamp, const Eigen::Isometry3d& T_world_body);
+  void lose_tracking(Timestamp stamp, const char* why);
+
+  // keyframe.cpp: new keyframes and their factors.
+  bool make_keyframe(Timestamp stamp, const Eigen::Isometry3d& T_world_body, const Pyramid& left_pyr,
+                     const cv::Mat& left, const cv::Mat& right, bool restart);
+  std::vector<NewPoint> new_points(const Features& f, const std::vector<bool>& used, const Pyramid& left_pyr,
+                                   const Pyramid& right_pyr);
+  // Keypoint index -> landmark, for landmarks of the local map that KLT does not track.
+  std::vector<std::pair<std::size_t, LandmarkId>> refind(const Features& f, const Eigen::Isometry3d& T_world_body);
+  void observe(Landmark& l, KeyframeId kf, const cv::Point2f& pixel, const std::optional<StereoMatch>& stereo);
+  void add_landmark(KeyframeId kf, const Eigen::Isometry3d& T_world_body, const NewPoint& p);
+  KeyframeState initial_state(Timestamp stamp, const Eigen::Isometry3d& T_world_body) const;
+
+  // window.cpp: keeping the graph bounded and the map in step with it.
+  void prune();
+  void refresh_from_graph();
+  void reject_outliers();
+  void remove_landmark(LandmarkId id);
+  void drop_dead_tracks();
+
+  PluginContext& ctx_;
+  StereoRig rig_;
+  OdometryOptions o_;
+  KltTracker klt_;
+  FeatureExtractor orb_;
+  StereoMatcher stereo_;
+  PoseVerifier pnp_;
+  LandmarkMap map_;
+  std::vector<Track> tracks_;
+  Pyramid previous_;
+  std::deque<FramePose> frames_;      // the last few reported poses, for constant velocity and keyframe velocity
+  std::deque<KeyframeId> keyframes_;  // this plugin's keyframes, oldest first
+  Timestamp last_keyframe_stamp_ = 0;
+  Eigen::Isometry3d last_keyframe_pose_ = Eigen::Isometry3d::Identity();  // as the frames_ poses were computed
+  bool initialized_ = false;
+  bool predictor_active_ = false;  // another plugin (the IMU) predicted this frame's pose
+  int last_inliers_ = 0;
+};
+
+}  // namespace lvio::stereo
