@@ -271,6 +271,37 @@ TEST(Scheduler, PublishingOnAChannelThatIsNotAnOutputFailsThePluginNotTheRun) {
   EXPECT_NE(w.at("rogue.failed").first_message.find("not one of its outputs"), std::string::npos);
 }
 
+TEST(Scheduler, SourcesLearnWhichChannelsNobodyReads) {
+  // Emits on "read" and "unread" only what someone reads, as kitti_raw skips unread scans.
+  class Selective final : public Source {
+   public:
+    void configure(SourceContext& ctx, const Params&) override { ctx_ = &ctx; }
+    MeasurementPtr next() override {
+      while (i_ < 10) {
+        const std::string ch = i_ % 2 ? "unread" : "read";
+        const Timestamp t = ++i_ * ms;
+        if (ctx_->wanted(ch)) return tick(ch, t);
+        ++skipped;
+      }
+      return nullptr;
+    }
+    int skipped = 0;
+
+   private:
+    SourceContext* ctx_ = nullptr;
+    int i_ = 0;
+  };
+  FactorGraph graph;
+  Scheduler sched(graph, mode(true));
+  auto source = std::make_shared<Selective>();
+  sched.add_source("s", source, channels_spec({"read", "unread"}), {});
+  auto rec = std::make_shared<Recorder>(std::vector<std::string>{"read"});
+  sched.add_plugin("rec", rec, {}, {});
+  sched.run();
+  EXPECT_EQ(rec->seen.size(), 5u);
+  EXPECT_EQ(source->skipped, 5);
+}
+
 INSTANTIATE_TEST_SUITE_P(Modes, SchedulerModes, ::testing::Values(true, false),
                          [](const auto& info) { return info.param ? "Deterministic" : "Threaded"; });
 

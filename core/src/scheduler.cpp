@@ -159,6 +159,8 @@ struct Scheduler::Impl {
     const std::string& instance_name() const override { return name; }
     std::string channel(const std::string& role) const override { return channel_for(name, channels, role); }
     Diagnostics& diagnostics() override { return diag; }
+    bool wanted(const std::string& ch) const override { return subscribed.count(ch) > 0; }
+    std::set<std::string> subscribed;  // filled when the run starts
   };
 
   FactorGraph& graph;
@@ -545,6 +547,10 @@ struct Scheduler::Impl {
   RunStats run(const Progress& progress) {
     if (running) throw std::logic_error("Scheduler::run called twice");
     check_channels();
+    std::set<std::string> subscribed;
+    for (auto& slot : slots)
+      for (const auto& [ch, cb] : slot->subscriptions) subscribed.insert(ch);
+    for (auto& s : sources) s->subscribed = subscribed;
     running = true;
     StreamMonitor monitor(settings.silence_timeout_s);
     const auto wall_start = Clock::now();

@@ -105,6 +105,9 @@ class SourceContext {
   virtual const std::string& instance_name() const = 0;
   virtual std::string channel(const std::string& role) const = 0;
   virtual Diagnostics& diagnostics() = 0;
+  // False when no plugin reads the channel, so a source can skip decoding it (scans nobody registers). Valid from
+  // the first next(); true outside a scheduler.
+  virtual bool wanted(const std::string& /*channel*/) const { return true; }
 };
 
 struct StampedPose {

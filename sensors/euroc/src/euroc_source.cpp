@@ -174,7 +174,9 @@ MeasurementPtr EurocSource::next() {
       const ImuRow& r = imu_[next_imu_++];
       return std::make_shared<Measurement>(Measurement{r.stamp, imu_channel_, r.sample});
     }
-    if (auto m = read_pair(pairs_[next_pair_++])) return m;
+    const StereoPairRows& pair = pairs_[next_pair_++];
+    if (!ctx_->wanted(stereo_channel_)) continue;  // nobody reads images: skip decoding them
+    if (auto m = read_pair(pair)) return m;
   }
   return nullptr;
 }

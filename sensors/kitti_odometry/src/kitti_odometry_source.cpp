@@ -108,12 +108,12 @@ MeasurementPtr KittiOdometrySource::next() {
     const std::size_t frame = cursor_;
     if (!scan_next_) {
       scan_next_ = true;
-      if (has_stereo_)
+      if (has_stereo_ && ctx_->wanted(stereo_channel_))
         if (auto m = read_stereo(frame)) return m;
     }
     scan_next_ = false;
     ++cursor_;
-    if (has_velodyne_)
+    if (has_velodyne_ && ctx_->wanted(velodyne_channel_))
       if (auto m = read_scan(frame)) return m;
   }
   return nullptr;

@@ -99,6 +99,7 @@ MeasurementPtr KittiRawSource::next() {
 }
 
 MeasurementPtr KittiRawSource::make(const Event& e) {
+  if (!ctx_->wanted(channel_of(e.kind))) return nullptr;  // nobody reads it: skip the file
   switch (e.kind) {
     case Kind::Stereo:
       return make_stereo(e);
@@ -111,6 +112,20 @@ MeasurementPtr KittiRawSource::make(const Event& e) {
           e.stamp, ch_gps_, use_receiver_ ? drive_.gnss->fixes[e.item] : to_gnss(drive_.oxts->packets[e.item])});
   }
   return nullptr;
+}
+
+const std::string& KittiRawSource::channel_of(Kind kind) const {
+  switch (kind) {
+    case Kind::Stereo:
+      return ch_stereo_;
+    case Kind::Velodyne:
+      return ch_velodyne_;
+    case Kind::Imu:
+      return ch_imu_;
+    case Kind::Gps:
+      break;
+  }
+  return ch_gps_;
 }
 
 MeasurementPtr KittiRawSource::make_stereo(const Event& e) {

@@ -25,6 +25,7 @@ class KittiRawSource final : public Source {
     std::size_t item;  // position in the stream's kept frames
   };
   MeasurementPtr make(const Event& e);
+  const std::string& channel_of(Kind kind) const;
   MeasurementPtr make_stereo(const Event& e);
   MeasurementPtr make_velodyne(const Event& e);
 

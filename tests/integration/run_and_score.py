@@ -1,0 +1,112 @@
+#!/usr/bin/python3
+"""Runs fusion_host on a dataset, scores the trajectory with fusion_eval, and checks the figures against bounds.
+
+    run_and_score.py --bin BIN --config CFG --dataset DIR --out OUT [--gt GT.tum] [--set KEY=VALUE ...]
+                     --check 'ate_rmse_m<=0.5' --check 'endpoint_drift_pct<=1' ...
+
+Figures: ate_rmse_m (se3-aligned), endpoint_drift_pct (final position error relative to the first pose, over the
+ground-truth path length), kitti_t_pct and kitti_r_deg_per_m (devkit, 100..800 m), rpe_rot_deg, frames, realtime,
+and any module counter as counter:MODULE.NAME (0 when the module never counted it). All are printed on one line
+so the test log keeps them.
+"""
+import argparse
+import json
+import operator
+import re
+import subprocess
+import sys
+
+import numpy as np
+
+OPS = {"<=": operator.le, ">=": operator.ge, "<": operator.lt, ">": operator.gt, "==": operator.eq}
+
+
+def read_tum(path):
+    rows = [list(map(float, l.split())) for l in open(path) if l.strip() and not l.startswith("#")]
+    return np.array(rows)
+
+
+def endpoint_drift_pct(gt, est):
+    """Final position of each trajectory in the frame of its own first pose; the difference over the GT length."""
+    def rel_end(t):
+        return quat_to_rot(t[0, 4:8]).T @ (t[-1, 1:4] - t[0, 1:4])
+    # Use only the stamps both have, so a late start or early end of the estimate does not count as drift.
+    common = np.intersect1d(np.round(gt[:, 0], 6), np.round(est[:, 0], 6))
+    g = gt[np.isin(np.round(gt[:, 0], 6), common)]
+    e = est[np.isin(np.round(est[:, 0], 6), common)]
+    length = np.sum(np.linalg.norm(np.diff(g[:, 1:4], axis=0), axis=1))
+    return 100.0 * np.linalg.norm(rel_end(g) - rel_end(e)) / length
+
+
+def quat_to_rot(q):
+    x, y, z, w = q / np.linalg.norm(q)
+    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--bin", required=True)
+    ap.add_argument("--config", required=True)
+    ap.add_argument("--dataset", required=True)
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--gt", help="ground truth (default: the ground_truth.tum fusion_host writes)")
+    ap.add_argument("--set", action="append", default=[], help="fusion_host --set override")
+    ap.add_argument("--check", action="append", default=[], help="FIGURE OP BOUND, e.g. ate_rmse_m<=0.5")
+    ap.add_argument("--kitti", action="store_true", help="also the KITTI devkit metric")
+    a = ap.parse_args()
+
+    cmd = [f"{a.bin}/fusion_host", a.config, "--dataset", a.dataset, "--output", a.out, "--quiet"]
+    for s in a.set:
+        cmd += ["--set", s]
+    print("$", " ".join(cmd), flush=True)
+    run = subprocess.run(cmd)
+    if run.returncode != 0:
+        sys.exit(f"FAIL: fusion_host exited with {run.returncode}")
+    gt = a.gt or f"{a.out}/ground_truth.tum"
+    eval_cmd = [f"{a.bin}/fusion_eval", gt, f"{a.out}/trajectory.tum", "--json"] + (["--kitti"] if a.kitti else [])
+    ev = json.loads(subprocess.run(eval_cmd, check=True, capture_output=True, text=True).stdout)
+    summary = json.load(open(f"{a.out}/summary.json"))
+
+    fig = {
+        "ate_rmse_m": ev["ape"]["translation_m"]["rmse"],
+        "rpe_rot_deg": ev["rpe"]["rotation_deg"]["rmse"],
+        "endpoint_drift_pct": endpoint_drift_pct(read_tum(gt), read_tum(f"{a.out}/trajectory.tum")),
+        "frames": summary["frames"],
+        "keyframes": summary["keyframes"],
+        "realtime": summary["realtime_factor"],
+        "path_m": ev["path_length_m"]["ground_truth"],
+    }
+    if a.kitti:
+        if not ev["kitti"]["available"]:
+            sys.exit("FAIL: the trajectory is too short for the KITTI devkit metric")
+        fig["kitti_t_pct"] = ev["kitti"]["translation_error_pct"]
+        fig["kitti_r_deg_per_m"] = ev["kitti"]["rotation_error_deg_per_m"]
+
+    def value(name):
+        if name.startswith("counter:"):
+            module, counter = name[len("counter:"):].split(".", 1)
+            return summary["modules"].get(module, {}).get("counters", {}).get(counter, 0)
+        return fig[name]
+
+    failed = []
+    checks = []
+    for c in a.check:
+        m = re.fullmatch(r"\s*([\w:.]+)\s*(<=|>=|==|<|>)\s*([-+0-9.eE]+)\s*", c)
+        if not m:
+            sys.exit(f"bad --check '{c}': expected FIGURE OP NUMBER")
+        name, op, bound = m.group(1), m.group(2), float(m.group(3))
+        v = value(name)
+        checks.append((name, v, op, bound))
+        if not OPS[op](v, bound):
+            failed.append(f"{name} = {v:.6g}, expected {op} {bound:g}")
+    print("figures: " + ", ".join(f"{k}={v:.6g}" for k, v in fig.items()))
+    for name, v, op, bound in checks:
+        print(f"{'ok  ' if OPS[op](v, bound) else 'FAIL'} {name} = {v:.6g} ({op} {bound:g})")
+    if failed:
+        sys.exit("FAIL: " + "; ".join(failed))
+
+
+if __name__ == "__main__":
+    main()
