@@ -16,7 +16,8 @@ target_link_libraries(lvio_imu PRIVATE lvio_imu_math)
 if(LVIO_BUILD_TESTS)
   add_executable(test_imu
     tests/test_euroc_preintegration.cpp
-    tests/test_factor_jacobians.cpp)
+    tests/test_factor_jacobians.cpp
+    tests/test_initializer.cpp)
   target_link_libraries(test_imu PRIVATE lvio_imu_math lvio::euroc_reader lvio_test_support GTest::gtest_main)
   gtest_discover_tests(test_imu PROPERTIES TIMEOUT 120)
 endif()
