@@ -29,12 +29,14 @@ def rot_z(a):
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
-def main():
-    folder = os.path.join(sys.argv[1], "oxts", "data")
+def oxts_poses(drive):
+    """(file index, 4x4 pose of the IMU in the first packet's frame) for every packet, in file order."""
+    folder = os.path.join(drive, "oxts", "data")
     names = sorted(n for n in os.listdir(folder) if n.endswith(".txt"))
     er = 6378137.0
     scale = None
     origin_inv = None
+    out = []
     for name in names:
         values = np.loadtxt(os.path.join(folder, name), ndmin=1)
         lat, lon, alt, roll, pitch, yaw = values[:6]
@@ -45,8 +47,13 @@ def main():
         T[:3, 3] = [scale * lon * np.pi * er / 180.0, scale * er * np.log(np.tan((90.0 + lat) * np.pi / 360.0)), alt]
         if origin_inv is None:
             origin_inv = np.linalg.inv(T)
-        P = origin_inv @ T
-        print(int(name[:-4]), " ".join(repr(float(x)) for x in P[:3, :].ravel()))
+        out.append((int(name[:-4]), origin_inv @ T))
+    return out
+
+
+def main():
+    for index, P in oxts_poses(sys.argv[1]):
+        print(index, " ".join(repr(float(x)) for x in P[:3, :].ravel()))
 
 
 if __name__ == "__main__":

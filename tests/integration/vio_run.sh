@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# End-to-end VIO checks (issue 4), one CTest test per dataset. Exits 77 (CTest: skipped) with the reason when the
+# recorded excerpts are absent, as in a user's clone.
+#
+#   vio_run.sh BIN SRC WORK CASE
+#
+# CASE: sim_k00 (1000 frames of the simulator's KITTI 00 drive, stereo and stereo+IMU, KITTI devkit metric),
+# sim_faults (2 s IMU dropout, 1 s camera blackout, determinism), kitti_raw_0013 (real drive_0013, stereo and
+# stereo+IMU), kitti_odometry_0013 (drive_0013 laid out as an odometry sequence), euroc (real EuRoC V1_01 start).
+set -euo pipefail
+bin="$1" src="$2" work="$3" case="$4"
+data="${LVIO_DATA_DIR:-$src/../shared/data}"
+score=(/usr/bin/python3 "$src/tests/integration/run_and_score.py" --bin "$bin")
+need() { [[ -e "$1" ]] || { echo "SKIP: $1 is absent (set LVIO_DATA_DIR or put the excerpts in ../shared/data)"; exit 77; }; }
+mkdir -p "$work"
+
+# sim NAME ARGS...: a fusion_sim sequence, kept between runs while its arguments are the same.
+sim() {
+  local name="$1"; shift
+  local out="$work/$name" args="$*"
+  if [[ ! -f "$out/.args" || "$(cat "$out/.args")" != "$args" ]]; then
+    rm -rf "$out"
+    "$bin/fusion_sim" --out "$out" --data-dir "$data" --quiet "$@"
+    echo "$args" > "$out/.args"
+  fi
+  sim_drive=$(ls -d "$out"/*/*_drive_*_extract | head -n 1)
+  sim_truth="$out/ground_truth.tum"
+}
+
+case "$case" in
+  sim_k00)
+    need "$data/kitti_odometry/poses/00.txt"
+    sim k00 --frames 1000
+    "${score[@]}" --config "$src/configs/sim_stereo.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
+      --out "$work/k00_stereo" --kitti --check 'kitti_t_pct<=1.5'
+    "${score[@]}" --config "$src/configs/sim_stereo_imu.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
+      --out "$work/k00_stereo_imu" --kitti --check 'kitti_t_pct<=1.0' --check 'kitti_r_deg_per_m<=0.005' \
+      --check 'realtime>=3'
+    ;;
+  sim_faults)
+    need "$data/kitti_odometry/poses/00.txt"
+    sim faults --frames 300 --drop imu:10:12 --drop camera:20:21
+    for run in a b; do
+      "${score[@]}" --config "$src/configs/sim_stereo_imu.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
+        --out "$work/faults_$run" --check 'ate_rmse_m<=1.0' --check 'counter:stereo.tracking_lost==0' \
+        --check 'counter:imu.initializations>=2' --check 'frames>=289'
+    done
+    cmp "$work/faults_a/trajectory.tum" "$work/faults_b/trajectory.tum" ||
+      { echo "FAIL: deterministic mode gave two different trajectories"; exit 1; }
+    echo "ok   deterministic: both runs wrote the same trajectory, byte for byte"
+    ;;
+  kitti_raw_0013)
+    drive="$data/kitti_raw/2011_09_26/2011_09_26_drive_0013_sync"
+    need "$drive/image_00"
+    for cfg in kitti_raw_stereo kitti_raw_stereo_imu; do
+      "${score[@]}" --config "$src/configs/$cfg.yaml" --dataset "$drive" --out "$work/0013_$cfg" \
+        --check 'ate_rmse_m<=0.5' --check 'endpoint_drift_pct<=1.0' --check 'frames>=60'
+    done
+    ;;
+  kitti_odometry_0013)
+    drive="$data/kitti_raw/2011_09_26/2011_09_26_drive_0013_sync"
+    need "$drive/image_00"
+    rm -rf "$work/odometry_0013"
+    /usr/bin/python3 "$src/tests/integration/kitti_odometry_from_raw.py" "$drive" "$work/odometry_0013"
+    "${score[@]}" --config "$src/configs/kitti_odometry_stereo.yaml" --dataset "$work/odometry_0013" \
+      --out "$work/odometry_0013_run" --check 'ate_rmse_m<=0.5' --check 'endpoint_drift_pct<=1.0' --check 'frames>=60'
+    ;;
+  euroc)
+    need "$data/euroc_v101/mav0/cam0"
+    # The first 20 pairs are at standstill: the IMU must initialize from rest and the estimate must stay put.
+    "${score[@]}" --config "$src/configs/euroc_stereo_imu.yaml" --dataset "$data/euroc_v101" \
+      --out "$work/euroc_v101" --check 'ate_rmse_m<=0.02' --check 'counter:imu.initializations>=1' --check 'frames>=20'
+    ;;
+  *)
+    echo "unknown case '$case'"; exit 2 ;;
+esac
