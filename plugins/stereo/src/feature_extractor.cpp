@@ -39,14 +39,20 @@ Features FeatureExtractor::extract(const cv::Mat& image, const cv::Mat& mask) co
     for (std::size_t i = 0; i < buckets.size(); ++i)
       if (static_cast<int>(buckets[i].size()) < per_cell / 2) buckets[i] = std::move(weak_buckets[i]);
   }
-  std::vector<cv::KeyPoint> all;
+  // Each cell keeps its strongest `per_cell`; what textureless cells leave of the budget goes to the strongest
+  // of the rest, wherever they are.
+  std::vector<cv::KeyPoint> all, spare;
   for (auto& b : buckets) {
-    if (static_cast<int>(b.size()) > per_cell) {
-      std::nth_element(b.begin(), b.begin() + per_cell, b.end(),
-                       [](const cv::KeyPoint& x, const cv::KeyPoint& y) { return x.response > y.response; });
-      b.resize(static_cast<std::size_t>(per_cell));
-    }
-    all.insert(all.end(), b.begin(), b.end());
+    std::sort(b.begin(), b.end(), [](const cv::KeyPoint& x, const cv::KeyPoint& y) { return x.response > y.response; });
+    const std::size_t keep = std::min(b.size(), static_cast<std::size_t>(per_cell));
+    all.insert(all.end(), b.begin(), b.begin() + static_cast<std::ptrdiff_t>(keep));
+    spare.insert(spare.end(), b.begin() + static_cast<std::ptrdiff_t>(keep), b.end());
+  }
+  if (static_cast<int>(all.size()) < o_.features && !spare.empty()) {
+    const std::size_t extra = std::min(spare.size(), static_cast<std::size_t>(o_.features) - all.size());
+    std::nth_element(spare.begin(), spare.begin() + static_cast<std::ptrdiff_t>(extra - 1), spare.end(),
+                     [](const cv::KeyPoint& x, const cv::KeyPoint& y) { return x.response > y.response; });
+    all.insert(all.end(), spare.begin(), spare.begin() + static_cast<std::ptrdiff_t>(extra));
   }
   Features f;
   orb_->compute(image, all, f.descriptors);  // drops keypoints too close to the border for a descriptor
