@@ -48,6 +48,9 @@ class ImuPlugin final : public Plugin {
         ParamSpec::real("gravity", 9.81007, "m/s²", "gravity magnitude", 9.7, 9.9),
         ParamSpec::real("max_gap", 0.5, "s", "a longer silence between samples is an interruption: re-initialize", 1e-3,
                         1e3),
+        ParamSpec::real("max_extrapolation", 0.02, "s",
+                        "how far past the last sample a pose is predicted (holding that sample); further is declined", 0,
+                        1),
         ParamSpec::integer("init_keyframes", 10, "keyframes", "window of the initialization", 3, 1000),
         ParamSpec::integer("init_retry_keyframes", 3, "keyframes", "new keyframes before a failed initialization retries",
                            1, 1000),
@@ -91,6 +94,7 @@ class ImuPlugin final : public Plugin {
     init_.standstill_translation = p.get_double("standstill_translation");
     init_.standstill_rotation = p.get_double("standstill_rotation");
     max_gap_ = from_seconds(p.get_double("max_gap"));
+    max_extrapolation_ = from_seconds(p.get_double("max_extrapolation"));
     init_keyframes_ = static_cast<std::size_t>(p.get_int("init_keyframes"));
     retry_after_ = p.get_int("init_retry_keyframes");
     reprop_ba_ = p.get_double("repropagate_accel_bias");
@@ -272,7 +276,7 @@ class ImuPlugin final : public Plugin {
     initialized_ = true;
     ctx_->diagnostics().count("initialized");
     ctx_->diagnostics().set_health(Health::Ok, "");
-    predictor_ = std::make_shared<PosePredictor>(g, *gravity_, init_.gravity_magnitude, max_gap_);
+    predictor_ = std::make_shared<PosePredictor>(g, *gravity_, init_.gravity_magnitude, max_extrapolation_);
     for (const auto& s : samples_) predictor_->add_sample(s);
     predictor_->rebase(window_.back().j, last_kf_->stamp);
     window_.clear();
@@ -307,7 +311,7 @@ class ImuPlugin final : public Plugin {
   NoiseDensities noise_;
   InitSettings init_;
   Eigen::Matrix3d R_body_imu_ = Eigen::Matrix3d::Identity();
-  Timestamp max_gap_ = 0, segment_start_ = 0;
+  Timestamp max_gap_ = 0, max_extrapolation_ = 0, segment_start_ = 0;
   std::size_t init_keyframes_ = 10;
   std::int64_t retry_after_ = 3, attempts_ = 0, links_since_attempt_ = 0;
   double reprop_ba_ = 0.1, reprop_bg_ = 0.01;
