@@ -199,9 +199,12 @@ std::string describe_plugin(const PluginLibrary& library) {
   std::ostringstream out;
   out << library.entry().name << " (" << plugin_kind_name(library.entry().kind) << ", " << library.path() << ")\n";
   if (!spec.description.empty()) out << "  " << spec.description << "\n";
-  out << "\nchannels (" << (library.entry().kind == PluginKind::Source ? "published" : "subscribed") << "):\n";
+  const bool source = library.entry().kind == PluginKind::Source;
+  out << "\nchannels (" << (source ? "published" : "subscribed") << "):\n";
   if (spec.channels.empty()) out << "  none\n";
-  for (const auto& c : spec.channels) out << "  " << c.role << " [" << c.payload << "]  " << c.description << "\n";
+  for (const auto& c : spec.channels)
+    out << "  " << c.role << " [" << c.payload << "]" << (c.output && !source ? " (output)" : "") << "  "
+        << c.description << "\n";
   out << "\nparameters:\n";
   if (spec.params.empty()) out << "  none\n";
   for (const auto& p : spec.params) {
