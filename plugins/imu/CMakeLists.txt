@@ -15,6 +15,7 @@ target_link_libraries(lvio_imu PRIVATE lvio_imu_math)
 
 if(LVIO_BUILD_TESTS)
   add_executable(test_imu
+    tests/test_covariance.cpp
     tests/test_euroc_preintegration.cpp
     tests/test_factor_jacobians.cpp
     tests/test_imu_plugin.cpp
