@@ -1,6 +1,7 @@
 #include "pose_verifier.hpp"
 
 #include <opencv2/calib3d.hpp>
+#include <cmath>
 #include <opencv2/core/eigen.hpp>
 
 namespace lvio::stereo {
@@ -28,13 +29,25 @@ std::optional<PnpResult> PoseVerifier::solve(const std::vector<Eigen::Vector3d>&
                           static_cast<float>(o_.reprojection), o_.confidence, inliers, cv::SOLVEPNP_ITERATIVE) ||
       inliers.size() < 6)
     return std::nullopt;
-  std::vector<cv::Point3d> in_obj;
-  std::vector<cv::Point2d> in_img;
-  for (int i : inliers) {
-    in_obj.push_back(obj[static_cast<std::size_t>(i)]);
-    in_img.push_back(img[static_cast<std::size_t>(i)]);
-  }
-  cv::solvePnPRefineLM(in_obj, in_img, K, cv::noArray(), rvec, tvec);
+  // Refine on the RANSAC inliers, then again on those within the tight threshold: the loose RANSAC gate keeps
+  // points through fast motion, but a least-squares fit over 10 px errors would carry their noise into the pose.
+  auto refine = [&](const std::vector<int>& use) {
+    std::vector<cv::Point3d> o;
+    std::vector<cv::Point2d> m;
+    for (int i : use) {
+      o.push_back(obj[static_cast<std::size_t>(i)]);
+      m.push_back(img[static_cast<std::size_t>(i)]);
+    }
+    cv::solvePnPRefineLM(o, m, K, cv::noArray(), rvec, tvec);
+  };
+  refine(inliers);
+  std::vector<cv::Point2d> projected;
+  cv::projectPoints(obj, rvec, tvec, K, cv::noArray(), projected);
+  std::vector<int> tight;
+  for (std::size_t i = 0; i < obj.size(); ++i)
+    if (std::hypot(projected[i].x - img[i].x, projected[i].y - img[i].y) <= o_.refine_threshold)
+      tight.push_back(static_cast<int>(i));
+  if (tight.size() >= 6) refine(tight);
 
   cv::Rodrigues(rvec, R);
   Eigen::Matrix3d Re;

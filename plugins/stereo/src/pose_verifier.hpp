@@ -12,6 +12,7 @@ namespace lvio::stereo {
 
 struct PnpOptions {
   double reprojection = 10.0;  // px, RANSAC inlier threshold and the final outlier cut
+  double refine_threshold = 2.0;  // px, points the final refinement uses
   int iterations = 100;
   double confidence = 0.99;
 };

@@ -14,7 +14,7 @@ namespace lvio::stereo {
 struct StereoOptions {
   double epipolar_tolerance = 1.5;  // px, distance of the right point from the epipolar line
   double min_depth = 0.3;           // m
-  double max_depth_baselines = 50;  // deeper points give too little parallax for depth
+  double max_depth_baselines = 300;  // deeper points carry too little disparity to be worth a landmark
 };
 
 struct StereoMatch {

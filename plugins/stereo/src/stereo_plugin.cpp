@@ -33,11 +33,12 @@ PluginSpec StereoPlugin::spec() {
       P::real("min_feature_distance", 12, "px", "spacing between a new feature and a tracked point", 0, 200),
       P::real("epipolar_tolerance", 1.5, "px", "largest distance of a right match from its epipolar line", 0.01, 50),
       P::real("min_depth", 0.3, "m", "nearest triangulated point", 0.01, 1000),
-      P::real("max_depth_baselines", 50, "baselines", "farthest triangulated point", 1, 100000),
+      P::real("max_depth_baselines", 300, "baselines", "farthest triangulated point", 1, 100000),
       P::real("refind_radius", 15, "px", "search radius around a lost landmark's projection", 0, 500),
       P::integer("refind_hamming", 50, "bits", "largest ORB distance of a re-found landmark", 1, 256),
       P::real("refind_ratio", 0.8, "", "best/second-best distance ratio of a re-found landmark", 0.1, 1),
       P::real("pnp_reprojection", 10, "px", "PnP RANSAC inlier threshold and outlier cut", 0.1, 1000),
+      P::real("pnp_refine", 2.0, "px", "reprojection error of the points the final PnP refinement uses", 0.1, 100),
       P::integer("pnp_iterations", 100, "iterations", "PnP RANSAC iterations", 1, 100000),
       P::real("max_residual", 3.0, "px", "observations with a larger residual after a solve are dropped", 0.1, 1000),
       P::boolean("right_factors", true, "right-camera factors at every observing keyframe, not only the host"),
@@ -65,6 +66,7 @@ OdometryOptions options_from(const Params& p) {
   o.refind_ratio = p.get_double("refind_ratio");
   o.pnp.reprojection = p.get_double("pnp_reprojection");
   o.pnp.iterations = i("pnp_iterations");
+  o.pnp.refine_threshold = p.get_double("pnp_refine");
   o.max_residual_px = p.get_double("max_residual");
   o.right_factors = p.get_bool("right_factors");
   o.grid_rows = i("grid_rows");
