@@ -76,6 +76,14 @@ InitResult initialize(const std::vector<InitKeyframe>& kfs, std::vector<Preinteg
     return res;
   }
   Unknowns u = first_guess(kfs, pre);
+  // Ceres aborts on a non-finite value on a manifold; a bad pose or sample must cost one attempt, not the run.
+  bool finite = u.dir.allFinite();
+  for (const auto& v : u.v) finite = finite && v.allFinite();
+  for (const auto& p : pre) finite = finite && p.delta_p().allFinite() && p.covariance().allFinite();
+  if (!finite) {
+    res.reason = "non-finite first guess (poses or preintegrations)";
+    return res;
+  }
   // Two passes: the second re-integrates each interval about the biases the first found, so the result does not
   // lean on the first-order bias correction when the biases start far from zero.
   for (int pass = 0; pass < 2; ++pass) {

@@ -115,7 +115,8 @@ TEST(Initializer, RejectsImuThatDisagreesWithTheVisionPoses) {
   std::vector<Preintegration> pre;
   for (int k = 0; k < 10; ++k) {
     kfs.push_back(poses.keyframe(0.3 + k * kKeyframeDt));
-    if (k > 0) pre.push_back(*preintegrate(samples, kfs[k - 1].stamp, kfs[k].stamp, {}, {}, kNoise));
+    if (k > 0) pre.push_back(*preintegrate(samples, kfs[k - 1].stamp, kfs[k].stamp, Eigen::Vector3d::Zero(),
+                                              Eigen::Vector3d::Zero(), kNoise));
   }
   const InitResult r = initialize(kfs, std::move(pre), InitSettings{});
   EXPECT_FALSE(r.ok);
