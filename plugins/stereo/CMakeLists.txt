@@ -29,7 +29,7 @@ if(LVIO_BUILD_TESTS)
     tests/test_feature_grid.cpp
     tests/test_euroc_moving.cpp
     tests/test_kitti_drive13.cpp
-    tests/test_tracking_loss.cpp tests/test_debug.cpp)
+    tests/test_tracking_loss.cpp)
   target_include_directories(test_stereo PRIVATE tests)
   target_link_libraries(test_stereo PRIVATE lvio_stereo_frontend lvio_euroc_reader lvio_kitti_raw_reader
                         lvio_test_support GTest::gtest_main)

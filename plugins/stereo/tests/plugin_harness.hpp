@@ -2,6 +2,8 @@
 // Runs the stereo plugin outside the scheduler: a PluginContext over a real FactorGraph, with the local solve run
 // after each keyframe as the core would (after every plugin handled the keyframe), so the tests see the same
 // sliding-window behaviour as fusion_host, deterministically.
+#include <cmath>
+#include <cstdlib>
 #include <map>
 #include <string>
 #include <vector>
@@ -78,11 +80,23 @@ class PluginHarness final : public PluginContext {
   bool pending_solve_ = false;
 };
 
-// Ground truth pose at a stamp (exact match, as the sources give one per frame), as T_world_body.
-inline const StampedPose* truth_at(const std::vector<StampedPose>& truth, Timestamp stamp) {
+// The ground-truth pose nearest a stamp, if one is within `tolerance_s`.
+inline const StampedPose* truth_at(const std::vector<StampedPose>& truth, Timestamp stamp, double tolerance_s = 0.006) {
+  const StampedPose* best = nullptr;
   for (const auto& p : truth)
-    if (p.stamp == stamp) return &p;
-  return nullptr;
+    if (!best || std::llabs(p.stamp - stamp) < std::llabs(best->stamp - stamp)) best = &p;
+  return best && std::llabs(best->stamp - stamp) <= from_seconds(tolerance_s) ? best : nullptr;
+}
+
+// Relative motion error between two stamps: translation (m) and rotation (deg), estimate against truth.
+struct RelativeError {
+  double translation = 0, rotation_deg = 0, truth_distance = 0;
+};
+inline RelativeError relative_error(const Eigen::Isometry3d& est_a, const Eigen::Isometry3d& est_b,
+                                    const Eigen::Isometry3d& gt_a, const Eigen::Isometry3d& gt_b) {
+  const Eigen::Isometry3d d_est = est_a.inverse() * est_b, d_gt = gt_a.inverse() * gt_b;
+  const Eigen::Isometry3d e = d_gt.inverse() * d_est;
+  return {e.translation().norm(), Eigen::AngleAxisd(e.rotation()).angle() * 180 / M_PI, d_gt.translation().norm()};
 }
 
 }  // namespace lvio::stereo::test

@@ -1,57 +1,134 @@
-// Real KITTI raw drive_0013 (rectified stereo, 10 Hz, RTK/INS ground truth): stereo depth against the geometry of
-// the road, and the frame-to-frame motion of the whole pipeline against the ground truth.
+// Real KITTI raw drive_0013 (rectified stereo, 10 Hz, RTK/INS ground truth): stereo depth against the known
+// camera height over the road, and the motion of the whole pipeline against the ground truth.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 
+#include "feature_extractor.hpp"
 #include "lvio/kitti_raw/kitti_raw_source.hpp"
 #include "lvio_test/data.hpp"
 #include "lvio_test/source_harness.hpp"
 #include "plugin_harness.hpp"
+#include "stereo_matcher.hpp"
 
 namespace lvio::stereo::test {
 namespace {
 
 const char* const kDrive = "kitti_raw/2011_09_26/2011_09_26_drive_0013_sync";
 
-TEST(KittiDrive13, FrameToFrameMotionFollowsGroundTruth) {
-  LVIO_REQUIRE_DATA(kDrive);
-  lvio::test::SourceHarness sh;
+struct Drive {
+  lvio::test::SourceHarness harness;
   kitti_raw::KittiRawSource source;
-  sh.configure(source, kitti_raw::KittiRawSource::spec(), "{path: '" + lvio::test::data_path(kDrive) + "'}");
-  SolverSettings settings;
-  PluginHarness h(source.calibration(), settings);
+  Drive() {
+    harness.configure(source, kitti_raw::KittiRawSource::spec(), "{path: '" + lvio::test::data_path(kDrive) + "'}");
+  }
+};
+
+cv::Mat wrap(const Image& im) { return cv::Mat(im.height, im.width, CV_8UC1, const_cast<std::uint8_t*>(im.pixels.data())); }
+
+double median(std::vector<double> v) {
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+TEST(KittiDrive13, StereoDepthAgreesWithTheVelodyne) {
+  LVIO_REQUIRE_DATA(kDrive);
+  Drive d;
+  const Calibration cal = d.source.calibration();
+  const StereoRig rig = StereoRig::from(cal.channels.at("stereo"));
+  const Eigen::Isometry3d T_cam_velo = rig.T_body_left.inverse() * cal.channels.at("velodyne").T_body_sensor;
+  const KltTracker klt;
+  const StereoMatcher matcher(rig, klt);
+  const FeatureExtractor extractor;
+  std::vector<double> ratios;
+  const PointCloud* cloud = nullptr;
+  MeasurementPtr cloud_msg;
+  int frames = 0;
+  while (auto m = d.source.next()) {
+    if (std::holds_alternative<PointCloud>(m->payload)) {
+      cloud_msg = m;
+      cloud = &std::get<PointCloud>(m->payload);
+      continue;
+    }
+    if (m->channel != "stereo" || !cloud || frames++ % 5) continue;
+    // The scan's depth at each pixel: the nearest return projecting into it (a sparse z-buffer).
+    cv::Mat zbuf(rig.left.height(), rig.left.width(), CV_32F, cv::Scalar(0));
+    for (const LidarPoint& p : cloud->points) {
+      const Eigen::Vector3d P = T_cam_velo * Eigen::Vector3d(p.x, p.y, p.z);
+      const auto px = rig.left.project(P);
+      if (!px || !rig.left.in_image(*px)) continue;
+      float& z = zbuf.at<float>(static_cast<int>(px->y()), static_cast<int>(px->x()));
+      if (z == 0 || P.z() < z) z = static_cast<float>(P.z());
+    }
+    const auto& pair = std::get<StereoImages>(m->payload);
+    const cv::Mat left = wrap(pair.left), right = wrap(pair.right);
+    const Features f = extractor.extract(left);
+    std::vector<cv::Point2f> px;
+    for (const auto& k : f.keypoints) px.push_back(k.pt);
+    const auto matches = matcher.match(klt.pyramid(left), klt.pyramid(right), px);
+    for (std::size_t i = 0; i < matches.size(); ++i) {
+      if (!matches[i] || matches[i]->depth > 30) continue;
+      // Lidar returns within 1 px; keep only points where the scan agrees with itself (no depth edge there).
+      std::vector<double> z;
+      const int u = static_cast<int>(px[i].x), v = static_cast<int>(px[i].y);
+      for (int dv = -1; dv <= 1; ++dv)
+        for (int du = -1; du <= 1; ++du)
+          if (v + dv >= 0 && v + dv < zbuf.rows && u + du >= 0 && u + du < zbuf.cols && zbuf.at<float>(v + dv, u + du) > 0)
+            z.push_back(zbuf.at<float>(v + dv, u + du));
+      if (z.size() < 2) continue;
+      const auto [lo, hi] = std::minmax_element(z.begin(), z.end());
+      if (*hi - *lo > 0.02 * *lo) continue;
+      ratios.push_back(matches[i]->depth / median(z));
+    }
+  }
+  ASSERT_GT(ratios.size(), 50u);
+  std::vector<double> abs_dev;
+  const double r = median(ratios);
+  for (double x : ratios) abs_dev.push_back(std::abs(x - r));
+  std::printf("  %zu points within 30 m: median stereo/lidar depth ratio %.4f, median deviation %.3f\n", ratios.size(), r,
+              median(abs_dev));
+  // Measured (README): see the printed ratio. Stereo depth must be unbiased to a few percent against the scan.
+  EXPECT_NEAR(r, 1.0, 0.02);
+  EXPECT_LT(median(abs_dev), 0.05);
+}
+
+TEST(KittiDrive13, MotionOfTheWholePipelineFollowsGroundTruth) {
+  LVIO_REQUIRE_DATA(kDrive);
+  Drive d;
+  PluginHarness h(d.source.calibration());
   h.configure();
-  const auto truth = source.ground_truth();
-  while (auto m = source.next()) {
-    h.feed(*m);
-    if (m->channel != "stereo") continue;
-    const auto* odo = h.plugin().odometry();
-    std::printf("t %.2f tracked %zu inliers %d landmarks %zu\n", to_seconds(m->stamp), odo->tracked(),
-                odo->last_inliers(), odo->landmarks());
+  while (auto m = d.source.next()) h.feed(*m);
+  const auto truth = d.source.ground_truth();
+  ASSERT_EQ(h.frame_poses.size(), 60u);
+  const auto& [t0, est0] = *h.frame_poses.begin();
+  const StampedPose* gt0 = truth_at(truth, t0);
+  ASSERT_NE(gt0, nullptr);
+  double sum2 = 0, worst_step = 0;
+  int steps = 0;
+  auto prev = h.frame_poses.begin();
+  for (auto it = std::next(prev); it != h.frame_poses.end(); prev = it++) {
+    const StampedPose *a = truth_at(truth, prev->first), *b = truth_at(truth, it->first);
+    ASSERT_TRUE(a && b);
+    const RelativeError e = relative_error(prev->second, it->second, a->pose, b->pose);
+    sum2 += e.translation * e.translation;
+    worst_step = std::max(worst_step, e.translation);
+    ++steps;
   }
-  ASSERT_GE(h.frame_poses.size(), 50u);
-  const auto first = h.frame_poses.begin();
-  const StampedPose* t0 = truth_at(truth, first->first);
-  ASSERT_NE(t0, nullptr);
-  double sum2 = 0;
-  int n = 0;
-  Eigen::Isometry3d prev_est = first->second, prev_gt = t0->pose;
-  for (auto it = std::next(first); it != h.frame_poses.end(); ++it) {
-    const StampedPose* gt = truth_at(truth, it->first);
-    if (!gt) continue;
-    const Eigen::Vector3d d_est = (prev_est.inverse() * it->second).translation();
-    const Eigen::Vector3d d_gt = (prev_gt.inverse() * gt->pose).translation();
-    std::printf("step %.3f gt %.3f  err %.3f\n", d_est.norm(), d_gt.norm(), (d_est - d_gt).norm());
-    sum2 += (d_est - d_gt).squaredNorm();
-    ++n;
-    prev_est = it->second;
-    prev_gt = gt->pose;
-  }
-  const Eigen::Vector3d end_est = (first->second.inverse() * h.frame_poses.rbegin()->second).translation();
-  const Eigen::Vector3d end_gt = (t0->pose.inverse() * truth_at(truth, h.frame_poses.rbegin()->first)->pose).translation();
-  std::printf("rms step err %.3f m; end est %.2f gt %.2f err %.2f\n", std::sqrt(sum2 / n), end_est.norm(),
-              end_gt.norm(), (end_est - end_gt).norm());
+  const RelativeError end = relative_error(est0, h.frame_poses.rbegin()->second, gt0->pose,
+                                           truth_at(truth, h.frame_poses.rbegin()->first)->pose);
+  const double rms_step = std::sqrt(sum2 / steps);
+  std::printf("  %d steps: rms step error %.3f m (worst %.3f); over %.1f m: end error %.2f m (%.2f %%), %.2f deg\n",
+              steps, rms_step, worst_step, end.truth_distance, end.translation,
+              100 * end.translation / end.truth_distance, end.rotation_deg);
+  // Measured (README): rms step error 0.12 m of 1.15 m steps (the OXTS stamps jitter by ~5 % of a step
+  // themselves), end error 1.3 m over 67.7 m (1.9 %), 0.5 deg.
+  EXPECT_GT(end.truth_distance, 60);
+  EXPECT_LT(rms_step, 0.2);
+  EXPECT_LT(end.translation / end.truth_distance, 0.04);
+  EXPECT_LT(end.rotation_deg, 2.0);
+  EXPECT_EQ(h.diagnostics().counters()["tracking_losses"], 0);
+  EXPECT_GE(h.published.size(), 5u);  // one feature grid per keyframe
 }
 
 }  // namespace
