@@ -29,6 +29,9 @@ class PluginHarness final : public PluginContext {
     const auto it = subscribers_.find(m.channel);
     if (it == subscribers_.end()) return;
     it->second(m);
+    for (auto& w : workers_)
+      while (w()) {
+      }
     if (pending_solve_) {
       pending_solve_ = false;
       OptimizationEvent ev;
@@ -40,7 +43,11 @@ class PluginHarness final : public PluginContext {
   const std::string& instance_name() const override { return name_; }
   std::string channel(const std::string& role) const override { return role; }
   void subscribe(const std::string& channel, Callback callback) override { subscribers_[channel] = std::move(callback); }
-  std::function<void()> spawn_worker(const std::string&, std::function<bool()>) override { return [] {}; }
+  // Workers step inline after each measurement, as in deterministic mode.
+  std::function<void()> spawn_worker(const std::string&, std::function<bool()> step) override {
+    workers_.push_back(std::move(step));
+    return [] {};
+  }
   FactorGraph& graph() override { return graph_; }
   KeyframeId add_keyframe(const KeyframeState& initial) override {
     pending_solve_ = true;
@@ -77,6 +84,7 @@ class PluginHarness final : public PluginContext {
   Diagnostics diag_;
   StereoPlugin plugin_;
   std::map<std::string, Callback> subscribers_;
+  std::vector<std::function<bool()>> workers_;
   bool pending_solve_ = false;
 };
 
