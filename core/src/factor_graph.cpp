@@ -122,13 +122,31 @@ struct FactorGraph::Impl {
   bool exists(const VariableRef& r) const {
     return r.kind == VariableRef::Kind::Keyframe ? keyframes.count(r.id) > 0 : variables.count(r.id) > 0;
   }
-  void drop_factors_touching(std::uint64_t id, VariableRef::Kind kind) {
-    for (auto it = factors.begin(); it != factors.end();) {
-      const auto& refs = it->second.refs;
-      const bool touches =
-          std::any_of(refs.begin(), refs.end(), [&](const VariableRef& r) { return r.kind == kind && r.id == id; });
-      it = touches ? factors.erase(it) : std::next(it);
+  // Which factors touch each keyframe or variable: removing a landmark must not scan every factor (a keyframe
+  // retires hundreds of them).
+  using Owner = std::pair<VariableRef::Kind, std::uint64_t>;
+  std::map<Owner, std::set<FactorId>> factors_of;
+
+  void insert_factor(FactorId id, FactorEntry entry) {
+    for (const VariableRef& r : entry.refs) factors_of[{r.kind, r.id}].insert(id);
+    factors.emplace(id, std::move(entry));
+  }
+  void erase_factor(FactorId id) {
+    auto it = factors.find(id);
+    if (it == factors.end()) return;
+    for (const VariableRef& r : it->second.refs) {
+      auto owner = factors_of.find({r.kind, r.id});
+      if (owner == factors_of.end()) continue;
+      owner->second.erase(id);
+      if (owner->second.empty()) factors_of.erase(owner);
     }
+    factors.erase(it);
+  }
+  void drop_factors_touching(std::uint64_t id, VariableRef::Kind kind) {
+    auto owner = factors_of.find({kind, id});
+    if (owner == factors_of.end()) return;
+    const std::set<FactorId> ids = owner->second;  // erase_factor edits the index
+    for (FactorId f : ids) erase_factor(f);
   }
 };
 
@@ -301,13 +319,13 @@ FactorId FactorGraph::add_factor(const std::string& family, std::shared_ptr<cere
                                   std::to_string(sizes[i]));
   }
   const FactorId id = impl_->next_factor++;
-  impl_->factors.emplace(id, Impl::FactorEntry{family, std::move(cost), refs});
+  impl_->insert_factor(id, Impl::FactorEntry{family, std::move(cost), refs});
   return id;
 }
 
 void FactorGraph::remove_factor(FactorId id) {
   std::lock_guard lock(impl_->mutex);
-  impl_->factors.erase(id);
+  impl_->erase_factor(id);
 }
 
 std::size_t FactorGraph::factor_count() const {
