@@ -441,6 +441,7 @@ SolveReport FactorGraph::solve(bool global) {
       blocks.emplace(r, std::move(b));
     }
   }
+  report.free_keyframes.assign(free.begin(), free.end());
   if (residuals.empty()) {
     report.message = "nothing to solve";
     return report;
@@ -480,7 +481,6 @@ SolveReport FactorGraph::solve(bool global) {
   report.initial_cost = summary.initial_cost;
   report.final_cost = summary.final_cost;
   report.message = summary.message;
-  report.free_keyframes.assign(free.begin(), free.end());
 
   // 3. Per-family residual statistics at the solution.
   double total_weighted = 0;

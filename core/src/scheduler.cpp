@@ -98,6 +98,10 @@ struct Scheduler::Impl {
     std::set<std::string> outputs;  // channels of the spec's output roles
     std::vector<std::unique_ptr<Worker>> workers;
     std::atomic<bool> failed{false};
+    // The thread running one of this plugin's tasks, and what must happen once that task returns (a keyframe the
+    // task created may be solved only after the task has added its factors). Touched only by that thread.
+    std::atomic<std::thread::id> task_thread{};
+    std::vector<std::function<void()>> after_task;
     // Threaded mode.
     std::deque<Task> queue;
     std::size_t queued_measurements = 0;
@@ -124,6 +128,7 @@ struct Scheduler::Impl {
     }
     FactorGraph& graph() override { return core.graph; }
     KeyframeId add_keyframe(const KeyframeState& initial) override { return core.add_keyframe(*this, initial); }
+    bool wait_for_local_solve(KeyframeId id, double timeout_s) override { return core.wait_solved(id, timeout_s); }
     void report_frame_pose(Timestamp stamp, const Eigen::Isometry3d& T) override {
       core.recorder.report(name, stamp, T);
     }
@@ -186,6 +191,9 @@ struct Scheduler::Impl {
   std::mutex opt_m;
   std::condition_variable opt_cv;
   bool opt_stop = false;
+  std::mutex solved_m;
+  std::condition_variable solved_cv;
+  KeyframeId solved_through = 0;  // newest keyframe a finished local solve included
   std::thread local_thread, global_thread;
 
   Impl(FactorGraph& g, SchedulerSettings s) : graph(g), settings(std::move(s)), recorder(g, settings.trajectory_from) {}
@@ -234,6 +242,7 @@ struct Scheduler::Impl {
       }
     }
     if (!slot.failed) {
+      slot.task_thread = std::this_thread::get_id();
       try {
         task.fn();
       } catch (const std::exception& e) {
@@ -241,6 +250,10 @@ struct Scheduler::Impl {
       } catch (...) {
         fail(slot, "unknown exception");
       }
+      slot.task_thread = std::thread::id{};
+      std::vector<std::function<void()>> hooks;
+      hooks.swap(slot.after_task);
+      for (auto& h : hooks) h();
     }
     if (task.after) task.after();
   }
@@ -355,15 +368,23 @@ struct Scheduler::Impl {
       ++stats.keyframes;
     }
     KeyframeEvent ev{id, initial.stamp, creator.name};
+    // The solve waits for every other plugin's event and for the creator's current callback to return (it adds
+    // its factors after this call), not for the creator's own event: a creator waiting for that solve in its
+    // next callback must not wait for itself.
     auto remaining = std::make_shared<std::atomic<int>>(static_cast<int>(slots.size()));
+    auto one_done = [this, remaining] {
+      if (--*remaining == 0) request_local();
+    };
+    if (creator.task_thread.load() == std::this_thread::get_id()) {
+      creator.after_task.push_back(one_done);
+    } else {
+      one_done();  // called from a worker: its factors are in already
+    }
     for (auto& s : slots) {
       Slot* target = s.get();
-      post(*target, Task{[target, ev] { target->plugin->on_keyframe(ev); },
-                         [this, remaining] {
-                           if (--*remaining == 0) request_local();
-                         },
-                         false,
-                         {}});
+      std::function<void()> after;
+      if (target != &creator) after = one_done;
+      post(*target, Task{[target, ev] { target->plugin->on_keyframe(ev); }, after, false, {}});
     }
     return id;
   }
@@ -394,9 +415,21 @@ struct Scheduler::Impl {
     opt_cv.notify_all();
   }
 
+  bool wait_solved(KeyframeId id, double timeout_s) {
+    if (!threaded()) return true;
+    std::unique_lock lock(solved_m);
+    return solved_cv.wait_for(lock, std::chrono::duration<double>(timeout_s),
+                              [&] { return solved_through >= id; });
+  }
+
   void optimize(bool global) {
     const auto start = Clock::now();
     SolveReport report = global ? graph.solve_global() : graph.solve_local();
+    if (!global && !report.free_keyframes.empty()) {
+      std::lock_guard lock(solved_m);
+      solved_through = std::max(solved_through, report.free_keyframes.back());
+      solved_cv.notify_all();
+    }
     if (!report.ran) return;
     timings.record(global ? "core.global_optimization" : "core.local_optimization", ms_since(start));
     {

@@ -68,8 +68,13 @@ class PluginContext {
   virtual std::function<void()> spawn_worker(const std::string& name, std::function<bool()> step) = 0;
 
   virtual FactorGraph& graph() = 0;
-  // Adds a keyframe to the graph, tells every plugin, then triggers the local optimization.
+  // Adds a keyframe to the graph, tells every plugin, then triggers the local optimization once every other
+  // plugin has handled the event (the creator adds its own factors right after this returns).
   virtual KeyframeId add_keyframe(const KeyframeState& initial) = 0;
+  // Blocks until a local solve that included keyframe `id` has finished, or `timeout_s` passed (returns false).
+  // A tracker calls it before using the map again, so a threaded run tracks against optimized landmarks as a
+  // deterministic run does. Solves run between callbacks in deterministic mode: there it returns at once.
+  virtual bool wait_for_local_solve(KeyframeId id, double timeout_s) = 0;
   // One output pose per processed frame; stored relative to the newest keyframe so it follows later corrections.
   virtual void report_frame_pose(Timestamp stamp, const Eigen::Isometry3d& T_world_body) = 0;
   virtual void request_global_optimization() = 0;

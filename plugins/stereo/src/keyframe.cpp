@@ -153,6 +153,7 @@ bool StereoOdometry::make_keyframe(Timestamp stamp, const Eigen::Isometry3d& T_w
 
   auto& g = ctx_.graph();
   const KeyframeId kf = ctx_.add_keyframe(initial_state(stamp, T_world_body));
+  awaiting_solve_ = kf;
   // A restart with nothing to tie it to the earlier keyframes (no IMU prediction) would leave the new segment
   // free to float; holding its first keyframe fixes that gauge at the predicted pose.
   if (restart && !predictor_active_ && !keyframes_.empty()) {

@@ -32,6 +32,7 @@ struct OdometryOptions {
   double refind_ratio = 0.8;
   double max_residual_px = 3.0;      // px, observations worse than this after a solve are dropped
   bool right_factors = true;         // right-camera factors at observing keyframes
+  double solve_wait_s = 1.0;         // s, threaded runs: wait this long for a keyframe's solve (0: never)
   int grid_rows = 4, grid_cols = 12;
 };
 
@@ -68,6 +69,7 @@ class StereoOdometry {
   std::optional<Eigen::Isometry3d> verify(const Eigen::Isometry3d& T_world_body_pred);
   void remember(Timestamp stamp, const Eigen::Isometry3d& T_world_body);
   void lose_tracking(Timestamp stamp, const char* why);
+  void sync_with_solver();
 
   // keyframe.cpp: new keyframes and their factors.
   bool make_keyframe(Timestamp stamp, const Eigen::Isometry3d& T_world_body, const Pyramid& left_pyr,
@@ -108,6 +110,7 @@ class StereoOdometry {
   std::function<void()> wake_remover_;
   bool predictor_active_ = false;  // another plugin (the IMU) predicted this frame's pose
   int last_inliers_ = 0;
+  KeyframeId awaiting_solve_ = 0;  // the newest keyframe, until the map has been refreshed from its solve
 };
 
 }  // namespace lvio::stereo

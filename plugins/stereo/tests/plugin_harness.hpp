@@ -53,6 +53,7 @@ class PluginHarness final : public PluginContext {
     pending_solve_ = true;
     return graph_.add_keyframe(initial);
   }
+  bool wait_for_local_solve(KeyframeId, double) override { return true; }  // solves run inline, as deterministic
   void report_frame_pose(Timestamp stamp, const Eigen::Isometry3d& T) override { frame_poses[stamp] = T; }
   void request_global_optimization() override {}
   void provide_pose_prediction(PosePredictor p) override { predictor = std::move(p); }
