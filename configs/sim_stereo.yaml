@@ -8,6 +8,7 @@
 graph:
   window_size: 10              # keyframes free in the local bundle adjustment
   anchor_first_keyframe: true  # vision alone has no absolute frame: the world is the first keyframe's body frame
+  function_tolerance: 1.0e-3    # a window re-solved at every keyframe needs no tighter stop (KITTI error unchanged, half the time)
 
 sources:
   kitti_raw:

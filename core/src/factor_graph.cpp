@@ -469,6 +469,7 @@ SolveReport FactorGraph::solve(bool global) {
   ceres::Solver::Options options;
   options.linear_solver_type = sparse_solver();
   options.max_num_iterations = settings_.max_iterations;
+  options.function_tolerance = settings_.function_tolerance;
   options.num_threads = settings_.num_threads;
   options.logging_type = ceres::SILENT;
   options.minimizer_progress_to_stdout = false;

@@ -66,6 +66,8 @@ std::vector<ParamSpec> System::graph_specs() {
   return {
       ParamSpec::integer("window_size", 10, "keyframes", "keyframes free in the local optimization", 1, 1000),
       ParamSpec::integer("max_iterations", 10, "", "Levenberg-Marquardt iterations per solve", 1, 1000),
+      ParamSpec::real("function_tolerance", 1e-6, "", "stop a solve when an iteration lowers the cost by less than this fraction",
+                      1e-12, 0.1),
       ParamSpec::integer("num_threads", 1, "", "Ceres threads per solve (1 in deterministic mode)", 1, 64),
       ParamSpec::boolean("anchor_first_keyframe", true, "hold the first keyframe's pose fixed (gauge)"),
   };
@@ -108,6 +110,7 @@ System::System(ConfigNode config, const SystemOptions& options) : config_(std::m
   SolverSettings gs;
   gs.window_size = static_cast<int>(graph.get_int("window_size"));
   gs.max_iterations = static_cast<int>(graph.get_int("max_iterations"));
+  gs.function_tolerance = graph.get_double("function_tolerance");
   gs.num_threads = ss.deterministic ? 1 : static_cast<int>(graph.get_int("num_threads"));
   gs.anchor_first_keyframe = graph.get_bool("anchor_first_keyframe");
 
