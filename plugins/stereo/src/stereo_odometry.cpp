@@ -12,6 +12,12 @@ StereoOdometry::StereoOdometry(PluginContext& ctx, const StereoRig& rig, Odometr
 Eigen::Isometry3d StereoOdometry::predict(Timestamp stamp, bool* from_predictor) const {
   if (auto p = ctx_.predict_pose(stamp)) {
     *from_predictor = true;
+    // The predictor integrates from the last keyframe, up to a second back; only its motion since the last
+    // frame is used, on that frame's verified pose, so the IMU noise of one frame interval enters, not of a second
+    // (on the simulated drive the absolute prediction was off by up to 1.5 degrees and lost every KLT track).
+    if (!frames_.empty())
+      if (auto p_last = ctx_.predict_pose(frames_.back().stamp))
+        return frames_.back().T_world_body * p_last->inverse() * *p;
     return *p;
   }
   *from_predictor = false;
