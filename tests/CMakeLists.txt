@@ -44,3 +44,11 @@ add_test(NAME sim_pipeline
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/sim_pipeline.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sim_pipeline)
 set_tests_properties(sim_pipeline PROPERTIES TIMEOUT 600)
+
+# Visual-inertial odometry end to end (issue 4): configs/*.yaml on simulated and real data, scored by fusion_eval.
+foreach(case sim_k00 sim_faults kitti_raw_0013 kitti_odometry_0013 euroc)
+  add_test(NAME vio_${case}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/vio_run.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/vio ${case})
+  set_tests_properties(vio_${case} PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
+endforeach()

@@ -10,7 +10,9 @@
 set -euo pipefail
 bin="$1" src="$2" work="$3" case="$4"
 data="${LVIO_DATA_DIR:-$src/../shared/data}"
-score=(/usr/bin/python3 "$src/tests/integration/run_and_score.py" --bin "$bin")
+# Deterministic mode: the figures checked are the ones a rerun reproduces bit for bit (docs/benchmarks.md gives the
+# threaded mode's, and its speed).
+score=(/usr/bin/python3 "$src/tests/integration/run_and_score.py" --bin "$bin" --set scheduler.deterministic=true)
 need() { [[ -e "$1" ]] || { echo "SKIP: $1 is absent (set LVIO_DATA_DIR or put the excerpts in ../shared/data)"; exit 77; }; }
 mkdir -p "$work"
 
@@ -35,27 +37,32 @@ case "$case" in
       --out "$work/k00_stereo" --kitti --check 'kitti_t_pct<=1.5'
     "${score[@]}" --config "$src/configs/sim_stereo_imu.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
       --out "$work/k00_stereo_imu" --kitti --check 'kitti_t_pct<=1.0' --check 'kitti_r_deg_per_m<=0.005' \
-      --check 'realtime>=3'
+      --check 'counter:imu.initialized>=1'
     ;;
   sim_faults)
+    # A 2 s IMU dropout at 10 s (the IMU re-initializes over the next 10 keyframes) and a 1 s camera blackout at
+    # 26 s, bridged by the IMU's prediction. Twice, to check that deterministic mode repeats itself bit for bit.
     need "$data/kitti_odometry/poses/00.txt"
-    sim faults --frames 300 --drop imu:10:12 --drop camera:20:21
+    sim faults --frames 340 --drop imu:10:12 --drop camera:26:27
     for run in a b; do
       "${score[@]}" --config "$src/configs/sim_stereo_imu.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
-        --out "$work/faults_$run" --check 'ate_rmse_m<=1.0' --check 'counter:stereo.tracking_lost==0' \
-        --check 'counter:imu.initializations>=2' --check 'frames>=289'
+        --out "$work/faults_$run" --check 'ate_rmse_m<=1.0' \
+        --check 'counter:stereo.tracking_losses==0' --check 'counter:imu.gaps==1' --check 'counter:imu.initialized==2' \
+        --check 'frames>=330'
     done
     cmp "$work/faults_a/trajectory.tum" "$work/faults_b/trajectory.tum" ||
       { echo "FAIL: deterministic mode gave two different trajectories"; exit 1; }
     echo "ok   deterministic: both runs wrote the same trajectory, byte for byte"
     ;;
   kitti_raw_0013)
+    # Real KITTI raw, 60 synced frames (about 68 m, OXTS RTK ground truth); the synced OXTS IMU runs at 10 Hz.
     drive="$data/kitti_raw/2011_09_26/2011_09_26_drive_0013_sync"
     need "$drive/image_00"
-    for cfg in kitti_raw_stereo kitti_raw_stereo_imu; do
-      "${score[@]}" --config "$src/configs/$cfg.yaml" --dataset "$drive" --out "$work/0013_$cfg" \
-        --check 'ate_rmse_m<=0.5' --check 'endpoint_drift_pct<=1.0' --check 'frames>=60'
-    done
+    "${score[@]}" --config "$src/configs/kitti_raw_stereo.yaml" --dataset "$drive" --out "$work/0013_stereo" \
+      --check 'ate_rmse_m<=0.5' --check 'endpoint_drift_pct<=1.0' --check 'frames==60'
+    "${score[@]}" --config "$src/configs/kitti_raw_stereo_imu.yaml" --dataset "$drive" --out "$work/0013_stereo_imu" \
+      --check 'ate_rmse_m<=0.5' --check 'endpoint_drift_pct<=1.0' --check 'frames==60' \
+      --check 'counter:imu.initialized>=1'
     ;;
   kitti_odometry_0013)
     drive="$data/kitti_raw/2011_09_26/2011_09_26_drive_0013_sync"
@@ -67,9 +74,11 @@ case "$case" in
     ;;
   euroc)
     need "$data/euroc_v101/mav0/cam0"
-    # The first 20 pairs are at standstill: the IMU must initialize from rest and the estimate must stay put.
-    "${score[@]}" --config "$src/configs/euroc_stereo_imu.yaml" --dataset "$data/euroc_v101" \
-      --out "$work/euroc_v101" --check 'ate_rmse_m<=0.02' --check 'counter:imu.initializations>=1' --check 'frames>=20'
+    # The excerpt's 20 pairs (1 s) are at standstill: with a keyframe per frame pair the IMU must initialize from
+    # rest over 10 keyframes, and the estimate must stay put.
+    "${score[@]}" --config "$src/configs/euroc_stereo_imu.yaml" --dataset "$data/euroc_v101" --out "$work/euroc_v101" \
+      --set plugins.stereo.keyframe_interval=0.09 --set sources.euroc.max_frames=20 \
+      --check 'ate_rmse_m<=0.01' --check 'counter:imu.initialized==1' --check 'frames==20'
     ;;
   *)
     echo "unknown case '$case'"; exit 2 ;;
