@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The one-command demo: installs the Debian packages, builds (Release), simulates a stretch of the default sequence,
-# fuses it with the sensors that exist (configs/demo.yaml), evaluates it and writes the trajectory plot.
+# fuses its stereo pairs and IMU (configs/demo.yaml), evaluates it and writes the trajectory plot.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 "$root/scripts/install-deps.sh"

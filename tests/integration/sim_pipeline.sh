@@ -20,8 +20,8 @@ check() {  # check NAME VALUE LIMIT
 # The reader's devkit OXTS conversion reproduces the simulator's ground truth.
 gt_diff=$(score "$work/sim/ground_truth.tum" "$work/run/ground_truth.tum" none "['ape']['translation_m']['rmse']")
 check "reader ground truth vs simulator ground truth [m]" "$gt_diff" 0.001
-# GPS + motion model on the simulated receiver.
+# Stereo + IMU on the simulated drive.
 ate=$(score "$work/sim/ground_truth.tum" "$work/run/trajectory.tum" se3 "['ape']['translation_m']['rmse']")
-check "ATE rmse [m]" "$ate" 1.5
+check "ATE rmse [m]" "$ate" 0.1
 rpe_rot=$(score "$work/sim/ground_truth.tum" "$work/run/trajectory.tum" se3 "['rpe']['rotation_deg']['rmse']")
-check "RPE rotation rmse [deg]" "$rpe_rot" 3.0
+check "RPE rotation rmse [deg]" "$rpe_rot" 0.1
