@@ -5,9 +5,7 @@
 namespace lvio::stereo {
 
 StereoOdometry::StereoOdometry(PluginContext& ctx, const StereoRig& rig, OdometryOptions o)
-    : ctx_(ctx), rig_(rig), o_(o), klt_(o.klt), orb_(o.orb), stereo_(rig_, klt_, o.stereo), pnp_(o.pnp) {
-  wake_remover_ = ctx_.spawn_worker("stereo-remover", [this] { return remove_retired(); });
-}
+    : ctx_(ctx), rig_(rig), o_(o), klt_(o.klt), orb_(o.orb), stereo_(rig_, klt_, o.stereo), pnp_(o.pnp) {}
 
 Eigen::Isometry3d StereoOdometry::predict(Timestamp stamp, bool* from_predictor) const {
   if (auto p = ctx_.predict_pose(stamp)) {

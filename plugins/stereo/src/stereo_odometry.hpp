@@ -4,7 +4,6 @@
 // graph; after each solve, the map refreshed from the graph and outlier observations dropped.
 #include <deque>
 #include <functional>
-#include <mutex>
 #include <optional>
 
 #include "camera_model.hpp"
@@ -88,7 +87,6 @@ class StereoOdometry {
   void reject_outliers();
   void remove_landmark(LandmarkId id);
   void drop_dead_tracks();
-  bool remove_retired();  // the worker's step: removes retired landmark variables from the graph
 
   PluginContext& ctx_;
   StereoRig rig_;
@@ -105,9 +103,6 @@ class StereoOdometry {
   Timestamp last_keyframe_stamp_ = 0;
   Eigen::Isometry3d last_keyframe_pose_ = Eigen::Isometry3d::Identity();  // as the frames_ poses were computed
   bool initialized_ = false;
-  std::mutex retired_mutex_;
-  std::vector<VariableId> retired_;  // landmark variables waiting for the worker to remove them
-  std::function<void()> wake_remover_;
   bool predictor_active_ = false;  // another plugin (the IMU) predicted this frame's pose
   int last_inliers_ = 0;
   KeyframeId awaiting_solve_ = 0;  // the newest keyframe, until the map has been refreshed from its solve

@@ -7,27 +7,10 @@
 namespace lvio::stereo {
 
 void StereoOdometry::remove_landmark(LandmarkId id) {
-  if (const Landmark* l = map_.find(id)) {
-    // FactorGraph::remove_variable scans every factor, and a keyframe retires hundreds of landmarks: the removal
-    // runs on a worker, off the tracking path. Until then the variable's factors touch only keyframes that left
-    // the window (or it was rejected, and its factors go now), so no solve sees them.
-    for (const Observation& o : l->observations) ctx_.graph().remove_factor(o.factor);
-    std::lock_guard lock(retired_mutex_);
-    retired_.push_back(l->variable);
-  }
+  // Removing the variable drops its factors too (the graph indexes factors by what they touch).
+  if (const Landmark* l = map_.find(id)) ctx_.graph().remove_variable(l->variable);
   map_.erase(id);
   ctx_.diagnostics().count("landmarks_removed");
-  if (wake_remover_) wake_remover_();
-}
-
-bool StereoOdometry::remove_retired() {
-  std::vector<VariableId> batch;
-  {
-    std::lock_guard lock(retired_mutex_);
-    batch.swap(retired_);
-  }
-  for (VariableId v : batch) ctx_.graph().remove_variable(v);
-  return false;
 }
 
 void StereoOdometry::drop_dead_tracks() {
