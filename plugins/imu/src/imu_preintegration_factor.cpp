@@ -13,15 +13,6 @@ using Vec3 = Eigen::Vector3d;
 using Jac15x3 = Eigen::Matrix<double, 15, 3, Eigen::RowMajor>;
 using Jac15x4 = Eigen::Matrix<double, 15, 4, Eigen::RowMajor>;
 
-// Ceres' EigenQuaternionManifold moves q by Exp(2δ)·q (q_delta = [cos|δ|, sin|δ| δ/|δ|] on the left), so a
-// Jacobian taken for a world-frame rotation φ is 2·J in its tangent δ. Its PlusJacobian P has orthonormal columns
-// at a unit q, so Pᵀ is its pseudo-inverse: handing Ceres J_δ·Pᵀ gives back exactly J_δ after its J·P product.
-Jac15x4 to_ambient(const Jac15x3& d_phi, const double* q) {
-  Eigen::Matrix<double, 4, 3, Eigen::RowMajor> P;
-  ceres::EigenQuaternionManifold().PlusJacobian(q, P.data());
-  return 2.0 * d_phi * P.transpose();
-}
-
 }  // namespace
 
 ImuPreintegrationFactor::ImuPreintegrationFactor(std::shared_ptr<const Preintegration> pre, double gravity_magnitude)
@@ -65,11 +56,11 @@ bool ImuPreintegrationFactor::Evaluate(double const* const* x, double* residuals
   auto block = [&](int k) { return Eigen::Map<Jac15x3>(jacobians[k]); };
   if (jacobians[0]) {  // q_i, world-frame perturbation R_i ← Exp(φ) R_i
     Jac15x3 J = Jac15x3::Zero();
-    J.block<3, 3>(kP, 0) = RiT * hat(a_p);
+    J.block<3, 3>(kP, 0) = RiT * skew(a_p);
     J.block<3, 3>(kR, 0) = -Jl_inv * d.q.toRotationMatrix().transpose() * RiT;
-    J.block<3, 3>(kV, 0) = RiT * hat(a_v);
+    J.block<3, 3>(kV, 0) = RiT * skew(a_v);
     Eigen::Map<Jac15x4> out_q(jacobians[0]);
-    out_q = sqrt_info_ * to_ambient(J, x[0]);
+    out_q = sqrt_info_ * rotation_jacobian_to_ambient<15>(J, x[0]);
   }
   if (jacobians[1]) {
     Jac15x3 J = Jac15x3::Zero();
@@ -102,7 +93,7 @@ bool ImuPreintegrationFactor::Evaluate(double const* const* x, double* residuals
     Jac15x3 J = Jac15x3::Zero();
     J.block<3, 3>(kR, 0) = right_jacobian_inverse(rR) * qj.toRotationMatrix().transpose();
     Eigen::Map<Jac15x4> out_q(jacobians[5]);
-    out_q = sqrt_info_ * to_ambient(J, x[5]);
+    out_q = sqrt_info_ * rotation_jacobian_to_ambient<15>(J, x[5]);
   }
   if (jacobians[6]) {
     Jac15x3 J = Jac15x3::Zero();

@@ -48,7 +48,7 @@ void Preintegration::integrate(const Step& s) {
   delta_q_ = q1;
 
   // Linearized error dynamics of the mid-point step (VINS-Mono, integration_base.h).
-  const Matrix3d Wx = hat(w), A0x = hat(a0), A1x = hat(a1);
+  const Matrix3d Wx = skew(w), A0x = skew(a0), A1x = skew(a1);
   const Matrix3d Rw = I - Wx * dt;
   Matrix15 F = Matrix15::Identity();
   F.block<3, 3>(kP, kR) = -0.25 * R0 * A0x * dt * dt - 0.25 * R1 * A1x * Rw * dt * dt;

@@ -1,17 +1,13 @@
 #pragma once
-// SO(3) pieces the IMU factor's analytic Jacobians need: the hat map, Exp, and the right/left Jacobians and their
-// inverses (Forster et al., "On-Manifold Preintegration", eqs. 8 and 9). Small angles use series so the factor
+// SO(3) pieces the IMU factor's analytic Jacobians need beyond lvio/so3.hpp: Exp and the right/left Jacobians and
+// their inverses (Forster et al., "On-Manifold Preintegration", eqs. 8 and 9). Small angles use series so the factor
 // stays exact near identity, where it spends most of its life.
 #include <Eigen/Geometry>
 #include <cmath>
 
-namespace lvio::imu {
+#include "lvio/so3.hpp"
 
-inline Eigen::Matrix3d hat(const Eigen::Vector3d& w) {
-  Eigen::Matrix3d m;
-  m << 0, -w.z(), w.y(), w.z(), 0, -w.x(), -w.y(), w.x(), 0;
-  return m;
-}
+namespace lvio::imu {
 
 inline Eigen::Quaterniond exp_quat(const Eigen::Vector3d& w) {
   const double a = w.norm();
@@ -22,7 +18,7 @@ inline Eigen::Quaterniond exp_quat(const Eigen::Vector3d& w) {
 // Exp(w + dw) ≈ Exp(w) Exp(J_r(w) dw).
 inline Eigen::Matrix3d right_jacobian(const Eigen::Vector3d& w) {
   const double a = w.norm();
-  const Eigen::Matrix3d W = hat(w);
+  const Eigen::Matrix3d W = skew(w);
   if (a < 1e-5) return Eigen::Matrix3d::Identity() - 0.5 * W + W * W / 6.0;
   return Eigen::Matrix3d::Identity() - (1 - std::cos(a)) / (a * a) * W + (a - std::sin(a)) / (a * a * a) * W * W;
 }
@@ -30,7 +26,7 @@ inline Eigen::Matrix3d right_jacobian(const Eigen::Vector3d& w) {
 // Log(Exp(r) Exp(d)) ≈ r + J_r⁻¹(r) d.
 inline Eigen::Matrix3d right_jacobian_inverse(const Eigen::Vector3d& r) {
   const double a = r.norm();
-  const Eigen::Matrix3d R = hat(r);
+  const Eigen::Matrix3d R = skew(r);
   if (a < 1e-5) return Eigen::Matrix3d::Identity() + 0.5 * R + R * R / 12.0;
   return Eigen::Matrix3d::Identity() + 0.5 * R + (1 / (a * a) - (1 + std::cos(a)) / (2 * a * std::sin(a))) * R * R;
 }

@@ -1,33 +1,8 @@
 #include "reprojection_factor.hpp"
 
+#include "lvio/so3.hpp"
+
 namespace lvio::stereo {
-namespace {
-
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d m;
-  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return m;
-}
-
-// d(q_delta ⊗ q)/dδ at δ = 0 for Ceres' EigenQuaternionManifold, rows in (x, y, z, w) order.
-Eigen::Matrix<double, 4, 3> plus_jacobian(const Eigen::Quaterniond& q) {
-  Eigen::Matrix<double, 4, 3> P;
-  const double x = q.x(), y = q.y(), z = q.z(), w = q.w();
-  P << w, z, -y,  //
-      -z, w, x,   //
-      y, -x, w,   //
-      -x, -y, -z;
-  return P;
-}
-
-// Writes the 2×4 ambient Jacobian of a rotation block from the 2×3 Jacobian w.r.t. a left rotation vector θ.
-// The manifold's δ is half of θ (q_delta = [sin|δ| δ/|δ|, cos|δ|]), hence the factor 2.
-void write_rotation_jacobian(const Eigen::Matrix<double, 2, 3>& d_theta, const Eigen::Quaterniond& q, double* out) {
-  Eigen::Map<Eigen::Matrix<double, 2, 4, Eigen::RowMajor>> J(out);
-  J = 2.0 * d_theta * plus_jacobian(q).transpose();
-}
-
-}  // namespace
 
 bool project_residual(const Eigen::Vector3d& P, const PinholeK& k, const Eigen::Vector2d& measured,
                       double inv_sigma, double* residuals, Eigen::Matrix<double, 2, 3>* J) {
@@ -77,12 +52,11 @@ bool ReprojectionFactor::Evaluate(double const* const* parameters, double* resid
   if (!jacobians) return true;
 
   const Eigen::Matrix<double, 2, 3> J_w = Jp * R_bt_.transpose() * R_t.transpose();  // d r / d world point
-  if (jacobians[0]) write_rotation_jacobian(-J_w * skew(RP), Eigen::Quaterniond(q_h), jacobians[0]);
   using Map23 = Eigen::Map<Eigen::Matrix<double, 2, 3, Eigen::RowMajor>>;
+  using Map24 = Eigen::Map<Eigen::Matrix<double, 2, 4, Eigen::RowMajor>>;
+  if (jacobians[0]) Map24{jacobians[0]} = rotation_jacobian_to_ambient<2>(-J_w * skew(RP), parameters[0]);
   if (jacobians[1]) Map23{jacobians[1]} = J_w;
-  if (jacobians[2])
-    write_rotation_jacobian(Jp * R_bt_.transpose() * R_t.transpose() * skew(d_w), Eigen::Quaterniond(q_t),
-                            jacobians[2]);
+  if (jacobians[2]) Map24{jacobians[2]} = rotation_jacobian_to_ambient<2>(J_w * skew(d_w), parameters[2]);
   if (jacobians[3]) Map23{jacobians[3]} = -J_w;
   if (jacobians[4]) Eigen::Map<Eigen::Vector2d>{jacobians[4]} = J_w * R_h * R_bh_ * (-bearing_ / (rho * rho));
   return true;

@@ -2,14 +2,9 @@
 
 #include <cmath>
 
+#include "lvio/so3.hpp"
+
 namespace lvio::stereo {
-namespace {
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d m;
-  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return m;
-}
-}  // namespace
 
 StereoMatcher::StereoMatcher(const StereoRig& rig, const KltTracker& klt, StereoOptions o)
     : rig_(rig), klt_(klt), o_(o) {
