@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <thread>
 
 #include "lvio/scheduler.hpp"
@@ -300,6 +301,56 @@ TEST(Scheduler, SourcesLearnWhichChannelsNobodyReads) {
   sched.run();
   EXPECT_EQ(rec->seen.size(), 5u);
   EXPECT_EQ(source->skipped, 5);
+}
+
+// Makes a keyframe with a prior per message and, in the next callback, waits for its solve: what the stereo
+// tracker does so that threaded runs track against the optimized map.
+class SolveWaiter final : public Plugin {
+ public:
+  void configure(PluginContext& ctx, const Params&) override {
+    ctx_ = &ctx;
+    ctx.graph().register_family("prior", {});
+    ctx.subscribe("a", [this](const Measurement& m) {
+      if (last_) {
+        if (!ctx_->wait_for_local_solve(last_, 10.0)) ++timeouts;
+        // Solved means moved from the initial x = 0 onto the prior (to the solver's tolerance).
+        if (std::abs(ctx_->graph().keyframe(last_)->position.x() - last_target_) < 1e-3 * last_target_)
+          ++solved_before_next;
+      }
+      KeyframeState s;
+      s.stamp = m.stamp;
+      last_ = ctx_->add_keyframe(s);
+      last_target_ = static_cast<double>(m.stamp / ms);
+      ctx_->graph().add_factor(
+          "prior", std::make_shared<ceres::AutoDiffCostFunction<KeyframeMaker::Prior, 3, 3>>(
+                       new KeyframeMaker::Prior{last_target_}),
+          {VariableRef::keyframe(last_, StateBlock::Position)});
+    });
+  }
+  int timeouts = 0, solved_before_next = 0;
+
+ private:
+  PluginContext* ctx_ = nullptr;
+  KeyframeId last_ = 0;
+  double last_target_ = 0;
+};
+
+TEST_P(SchedulerModes, ACreatorWaitingForItsKeyframesSolveSeesItSolved) {
+  SolverSettings settings;
+  settings.window_size = 3;
+  settings.anchor_first_keyframe = false;
+  FactorGraph graph(settings);
+  Scheduler sched(graph, mode(GetParam()));
+  std::vector<MeasurementPtr> ticks;
+  for (int i = 1; i <= 15; ++i) ticks.push_back(tick("a", i * 100 * ms));
+  sched.add_source("s", std::make_shared<ListSource>(ticks), channels_spec({"a"}), {});
+  auto waiter = std::make_shared<SolveWaiter>();
+  sched.add_plugin("waiter", waiter, {}, {});
+  // A second plugin whose keyframe event the solve must also wait for.
+  sched.add_plugin("rec", std::make_shared<Recorder>(std::vector<std::string>{"a"}), {}, {});
+  sched.run();
+  EXPECT_EQ(waiter->timeouts, 0);
+  EXPECT_EQ(waiter->solved_before_next, 14) << "the creator's factor, added after add_keyframe, must be in the solve";
 }
 
 INSTANTIATE_TEST_SUITE_P(Modes, SchedulerModes, ::testing::Values(true, false),

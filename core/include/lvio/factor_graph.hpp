@@ -67,9 +67,9 @@ struct SolveReport {
 struct SolverSettings {
   int window_size = 10;  // keyframes free in the local solve
   int max_iterations = 10;
-  double function_tolerance = 1e-6;  // a solve stops when an iteration lowers the cost by less than this fraction
   int num_threads = 1;
   bool anchor_first_keyframe = true;  // hold the first pose fixed so relative-only graphs have a gauge
+  double function_tolerance = 1e-6;  // a solve stops when an iteration lowers the cost by less than this fraction
 };
 
 class FactorGraph {
