@@ -10,6 +10,19 @@ std::optional<PnpResult> PoseVerifier::solve(const std::vector<Eigen::Vector3d>&
                                              const std::vector<Eigen::Vector2d>& pixels, const PinholeK& k,
                                              const Eigen::Isometry3d& T_world_cam_guess) const {
   if (world.size() < 6 || world.size() != pixels.size()) return std::nullopt;
+  auto best = attempt(world, pixels, k, &T_world_cam_guess);
+  // RANSAC seeded by the prediction can settle on a wrong consensus (on the simulated drive, 2 inliers of 215
+  // consistent KLT tracks, and tracking was lost); a minimal solver without the seed then gets its chance.
+  if (!best || 2 * best->inliers < static_cast<int>(world.size())) {
+    auto unseeded = attempt(world, pixels, k, nullptr);
+    if (unseeded && (!best || unseeded->inliers > best->inliers)) best = std::move(unseeded);
+  }
+  return best;
+}
+
+std::optional<PnpResult> PoseVerifier::attempt(const std::vector<Eigen::Vector3d>& world,
+                                               const std::vector<Eigen::Vector2d>& pixels, const PinholeK& k,
+                                               const Eigen::Isometry3d* T_world_cam_guess) const {
   std::vector<cv::Point3d> obj(world.size());
   std::vector<cv::Point2d> img(world.size());
   for (std::size_t i = 0; i < world.size(); ++i) {
@@ -17,16 +30,19 @@ std::optional<PnpResult> PoseVerifier::solve(const std::vector<Eigen::Vector3d>&
     img[i] = {pixels[i].x(), pixels[i].y()};
   }
   const cv::Matx33d K(k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1);
-  const Eigen::Isometry3d guess = T_world_cam_guess.inverse();
   cv::Mat R, rvec, tvec;
-  cv::eigen2cv(Eigen::Matrix3d(guess.rotation()), R);
-  cv::Rodrigues(R, rvec);
-  cv::eigen2cv(Eigen::Vector3d(guess.translation()), tvec);
+  if (T_world_cam_guess) {
+    const Eigen::Isometry3d guess = T_world_cam_guess->inverse();
+    cv::eigen2cv(Eigen::Matrix3d(guess.rotation()), R);
+    cv::Rodrigues(R, rvec);
+    cv::eigen2cv(Eigen::Vector3d(guess.translation()), tvec);
+  }
   std::vector<int> inliers;
   // The prediction is good to a few pixels, so iterative PnP from it converges where minimal solvers would need
-  // many more samples to find the same consensus.
-  if (!cv::solvePnPRansac(obj, img, K, cv::noArray(), rvec, tvec, true, o_.iterations,
-                          static_cast<float>(o_.reprojection), o_.confidence, inliers, cv::SOLVEPNP_ITERATIVE) ||
+  // many more samples to find the same consensus; without one, AP3P samples do.
+  if (!cv::solvePnPRansac(obj, img, K, cv::noArray(), rvec, tvec, T_world_cam_guess != nullptr, o_.iterations,
+                          static_cast<float>(o_.reprojection), o_.confidence, inliers,
+                          T_world_cam_guess ? cv::SOLVEPNP_ITERATIVE : cv::SOLVEPNP_AP3P) ||
       inliers.size() < 6)
     return std::nullopt;
   // Refine on the RANSAC inliers, then again on those within the tight threshold: the loose RANSAC gate keeps

@@ -31,6 +31,10 @@ class PoseVerifier {
                                  const PinholeK& k, const Eigen::Isometry3d& T_world_cam_guess) const;
 
  private:
+  // One RANSAC + refinement, seeded by the guess when there is one.
+  std::optional<PnpResult> attempt(const std::vector<Eigen::Vector3d>& world,
+                                   const std::vector<Eigen::Vector2d>& pixels, const PinholeK& k,
+                                   const Eigen::Isometry3d* T_world_cam_guess) const;
   PnpOptions o_;
 };
 
