@@ -15,5 +15,8 @@ if [[ -n "$sanitize" ]]; then
 else
   "$root/scripts/build.sh"
 fi
+if [[ "$sanitize" == *thread* ]]; then
+  export TSAN_OPTIONS="suppressions=$root/tests/tsan.supp ${TSAN_OPTIONS:-}"  # third-party reports only
+fi
 cd "${BUILD_DIR:-$root/build}"
 ctest --output-on-failure -j "$(nproc)" "$@"
