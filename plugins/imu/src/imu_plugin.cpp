@@ -3,7 +3,6 @@
 // and the pose prediction other plugins ask for through the core.
 #include <ceres/sphere_manifold.h>
 
-#include <chrono>
 #include <cmath>
 #include <deque>
 #include <optional>
@@ -26,10 +25,6 @@ struct FactorRecord {
   FactorId id;
   Link link;
 };
-
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 class ImuPlugin final : public Plugin {
  public:
@@ -111,7 +106,7 @@ class ImuPlugin final : public Plugin {
 
   void on_optimized(const OptimizationEvent& ev) override {
     if (!initialized_ || ev.global) return;
-    const auto t0 = std::chrono::steady_clock::now();
+    ScopedTimer timer(ctx_->diagnostics(), "repropagate");
     for (auto& rec : factors_) {
       const auto kf = ctx_->graph().keyframe(rec.link.i);
       if (!kf) continue;
@@ -127,7 +122,6 @@ class ImuPlugin final : public Plugin {
       rec.id = add_factor(rec.link);
       ctx_->diagnostics().count("repropagations");
     }
-    ctx_->diagnostics().record_time("repropagate", ms_since(t0));
   }
 
  private:
@@ -192,10 +186,12 @@ class ImuPlugin final : public Plugin {
     last_kf_ = ev;
     const auto ki = ctx_->graph().keyframe(prev.id);
     if (!ki || ev.stamp <= prev.stamp) return;
-    const auto t0 = std::chrono::steady_clock::now();
-    auto pre = preintegrate(samples_, prev.stamp, ev.stamp, initialized_ ? ki->accel_bias : Eigen::Vector3d::Zero(),
-                            initialized_ ? ki->gyro_bias : Eigen::Vector3d::Zero(), noise_);
-    ctx_->diagnostics().record_time("preintegrate", ms_since(t0));
+    std::optional<Preintegration> pre;
+    {
+      ScopedTimer timer(ctx_->diagnostics(), "preintegrate");
+      pre = preintegrate(samples_, prev.stamp, ev.stamp, initialized_ ? ki->accel_bias : Eigen::Vector3d::Zero(),
+                         initialized_ ? ki->gyro_bias : Eigen::Vector3d::Zero(), noise_);
+    }
     if (!pre) return ctx_->diagnostics().count("unlinked_keyframes");
     Link link{prev.id, ev.id, std::make_shared<Preintegration>(std::move(*pre))};
     if (!initialized_) {
@@ -240,9 +236,11 @@ class ImuPlugin final : public Plugin {
       kfs.push_back({s->stamp, s->rotation, s->position});
       if (k < window_.size()) pres.push_back(*window_[k].pre);
     }
-    const auto t0 = std::chrono::steady_clock::now();
-    InitResult r = initialize(kfs, std::move(pres), init_);
-    ctx_->diagnostics().record_time("initialization", ms_since(t0));
+    InitResult r;
+    {
+      ScopedTimer timer(ctx_->diagnostics(), "initialization");
+      r = initialize(kfs, std::move(pres), init_);
+    }
     if (!r.ok) {
       ctx_->diagnostics().count("init_failures");
       ctx_->diagnostics().warn("init", "initialization attempt " + std::to_string(attempts_) + " failed: " + r.reason +
