@@ -6,7 +6,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev libceres-dev libyaml-cpp-dev libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev
-  libopencv-dev libgeographiclib-dev
+  libopencv-dev libgeographiclib-dev libpcl-dev
   librosbag-dev libsensor-msgs-dev pluginlib-dev libclass-loader-dev librcpputils-dev librcutils-dev
   libament-index-cpp-dev
   python3 python3-numpy python3-matplotlib

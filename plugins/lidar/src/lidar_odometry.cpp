@@ -1,0 +1,206 @@
+#include "lidar_odometry.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "point_to_plane_factor.hpp"
+
+namespace lvio::lidar {
+namespace {
+
+// T_a⁻¹T_b scaled to a fraction of itself, as constant velocity (rotation about a fixed axis, straight line).
+Eigen::Isometry3d scaled(const Eigen::Isometry3d& delta, double fraction) {
+  const Eigen::AngleAxisd aa(delta.rotation());
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(aa.angle() * fraction, aa.axis()).toRotationMatrix();
+  T.translation() = delta.translation() * fraction;
+  return T;
+}
+
+// Every `step`-th element so that at most `limit` remain, spread over the whole set.
+template <class T>
+std::vector<T> spread(const std::vector<T>& v, std::size_t limit) {
+  if (v.size() <= limit || limit == 0) return v;
+  std::vector<T> out;
+  out.reserve(limit);
+  for (std::size_t i = 0; i < limit; ++i) out.push_back(v[i * v.size() / limit]);
+  return out;
+}
+
+}  // namespace
+
+LidarOdometry::LidarOdometry(PluginContext& ctx, const Eigen::Isometry3d& T_body_lidar, OdometryOptions options)
+    : ctx_(ctx), T_body_lidar_(T_body_lidar), o_(std::move(options)), map_(o_.map_keyframes) {}
+
+std::optional<Eigen::Isometry3d> LidarOdometry::predict(Timestamp t) const {
+  if (auto p = ctx_.predict_pose(t)) return p;
+  if (history_.empty()) {
+    const auto kf = ctx_.graph().latest_keyframe();
+    return kf ? std::optional<Eigen::Isometry3d>(kf->pose()) : std::nullopt;
+  }
+  const Eigen::Isometry3d last = history_.back().second;
+  if (history_.size() < 2 || history_.back().first == history_.front().first) return last;
+  const Eigen::Isometry3d delta = history_.front().second.inverse() * last;
+  const double fraction = to_seconds(t - history_.back().first) / to_seconds(history_.back().first - history_.front().first);
+  return last * scaled(delta, fraction);
+}
+
+SweepMotion LidarOdometry::sweep_motion(Timestamp reference) const {
+  if (!o_.deskew) return {};
+  constexpr double kSpan = 0.1;  // s: one sweep of a 10 Hz lidar
+  auto before = ctx_.predict_pose(reference - from_seconds(kSpan));
+  auto at = ctx_.predict_pose(reference);
+  double span = kSpan;
+  if (!before || !at) {  // no IMU: constant velocity between the last two poses this plugin knows
+    if (history_.size() < 2) return {};
+    before = history_.front().second;
+    at = history_.back().second;
+    span = to_seconds(history_.back().first - history_.front().first);
+    if (span <= 0) return {};
+  }
+  const Eigen::Isometry3d delta = before->inverse() * *at;  // the motion over `span`, ending at the reference
+  return [delta, span](double dt) { return scaled(delta, dt / span); };
+}
+
+ScanFeatures LidarOdometry::features_of(const Scan& scan, Timestamp reference) {
+  ScopedTimer timer(ctx_.diagnostics(), "features");
+  ScanFeatures f = extract_features(*scan.cloud, T_body_lidar_, to_seconds(scan.stamp - reference),
+                                    sweep_motion(reference), o_.model, o_.features);
+  if (!f.warning.empty()) {
+    ctx_.diagnostics().warn(f.ground.empty() ? "no_ground" : "no_planes", f.warning);
+    ctx_.diagnostics().count(f.ground.empty() ? "scans_without_ground" : "scans_without_planes");
+  }
+  return f;
+}
+
+std::vector<Eigen::Isometry3d> LidarOdometry::map_poses() const {
+  std::vector<Eigen::Isometry3d> poses;
+  for (KeyframeId id : map_.keyframes()) {
+    const auto kf = ctx_.graph().keyframe(id);
+    poses.push_back(kf ? kf->pose() : Eigen::Isometry3d::Identity());
+  }
+  return poses;
+}
+
+void LidarOdometry::remember_pose(Timestamp t, const Eigen::Isometry3d& T) {
+  if (!history_.empty() && history_.back().first >= t) history_.clear();  // time went back: start over
+  history_.emplace_back(t, T);
+  while (history_.size() > 2) history_.pop_front();
+}
+
+void LidarOdometry::on_scan(Timestamp stamp, const PointCloud& cloud) {
+  ctx_.diagnostics().count("scans");
+  if (cloud.points.empty()) {
+    ctx_.diagnostics().count("empty_scans");
+    return ctx_.diagnostics().warn("empty_scan", "a scan with no points; skipped");
+  }
+  Scan scan{stamp, std::make_shared<const PointCloud>(cloud)};
+  // A keyframe that came before its scan takes it now; ones the scan has passed get none.
+  while (!waiting_.empty() && waiting_.front().stamp < stamp - from_seconds(o_.scan_tolerance)) {
+    ctx_.diagnostics().count("keyframes_without_scan");
+    waiting_.pop_front();
+  }
+  if (!waiting_.empty() && std::abs(to_seconds(waiting_.front().stamp - stamp)) <= o_.scan_tolerance) {
+    const KeyframeEvent ev = waiting_.front();
+    waiting_.pop_front();
+    return attach(ev.id, ev.stamp, scan);
+  }
+  scans_.push_back(scan);
+  while (scans_.size() > 3) scans_.pop_front();
+  if (o_.create_keyframes || o_.report_frames) track(scans_.back());
+}
+
+void LidarOdometry::on_keyframe(const KeyframeEvent& ev) {
+  if (creating_) return;
+  const auto near = std::find_if(scans_.begin(), scans_.end(), [&](const Scan& s) {
+    return std::abs(to_seconds(s.stamp - ev.stamp)) <= o_.scan_tolerance;
+  });
+  if (near != scans_.end()) {
+    const Scan scan = *near;
+    scans_.erase(scans_.begin(), near + 1);
+    return attach(ev.id, ev.stamp, scan);
+  }
+  waiting_.push_back(ev);
+}
+
+void LidarOdometry::attach(KeyframeId id, Timestamp stamp, const Scan& scan) {
+  const auto kf = ctx_.graph().keyframe(id);
+  if (!kf) return;  // removed meanwhile
+  const ScanFeatures f = features_of(scan, stamp);
+  if (!map_.empty()) {
+    ScopedTimer timer(ctx_.diagnostics(), "registration");
+    const RegistrationResult reg = register_scan(f, map_, map_poses(), kf->pose(), o_.registration);
+    add_factors(id, reg);
+  }
+  map_.insert(id, f);
+  remember_pose(stamp, kf->pose());
+  ctx_.diagnostics().count("keyframes");
+}
+
+void LidarOdometry::track(const Scan& scan) {
+  const auto latest = ctx_.graph().latest_keyframe();
+  const bool need_keyframe = o_.create_keyframes && (!latest || scan.stamp - latest->stamp >=
+                                                                    from_seconds(o_.keyframe_interval * 0.99));
+  if (!need_keyframe && !o_.report_frames) return;
+  if (latest && scan.stamp <= latest->stamp) return;  // that keyframe's scan was attached already
+  const ScanFeatures f = features_of(scan, scan.stamp);
+  Eigen::Isometry3d T = predict(scan.stamp).value_or(Eigen::Isometry3d::Identity());
+  RegistrationResult reg;
+  if (!map_.empty()) {
+    ScopedTimer timer(ctx_.diagnostics(), "registration");
+    reg = register_scan(f, map_, map_poses(), T, o_.registration);
+    T = reg.T_world_scan;
+  }
+  if (o_.report_frames) ctx_.report_frame_pose(scan.stamp, T);
+  remember_pose(scan.stamp, T);
+  if (!need_keyframe) return;
+
+  KeyframeState s = latest.value_or(KeyframeState{});
+  s.stamp = scan.stamp;
+  s.set_pose(T);
+  if (history_.size() == 2)
+    s.velocity = (history_.back().second.translation() - history_.front().second.translation()) /
+                 to_seconds(history_.back().first - history_.front().first);
+  creating_ = true;
+  const KeyframeId id = ctx_.add_keyframe(s);
+  creating_ = false;
+  if (!map_.empty()) add_factors(id, reg);
+  map_.insert(id, f);
+  ctx_.diagnostics().count("keyframes");
+  ctx_.diagnostics().count("keyframes_made");
+}
+
+void LidarOdometry::add_factors(KeyframeId id, const RegistrationResult& reg) {
+  if (reg.degenerate_directions > 0) {
+    ctx_.diagnostics().count("degenerate_scans");
+    ctx_.diagnostics().warn("degenerate", "lidar registration degenerate in " + std::to_string(reg.degenerate_directions) +
+                                              " direction(s) (smallest information " +
+                                              std::to_string(reg.eigenvalues(0)) + " per match); those directions are down-weighted");
+  }
+  const std::vector<double> shares = degenerate_shares(reg, map_, map_poses(), o_.registration);
+  std::vector<std::size_t> ground, surface;
+  for (std::size_t i = 0; i < reg.correspondences.size(); ++i)
+    (reg.correspondences[i].kind == FeatureKind::Ground ? ground : surface).push_back(i);
+  std::size_t added = 0;
+  const auto add = [&](const std::vector<std::size_t>& indices, double sigma, const std::string& family) {
+    for (std::size_t i : indices) {
+      const Correspondence& c = reg.correspondences[i];
+      // A factor whose information lies along a degenerate direction is softened, so the other sensors decide
+      // that direction rather than the few points that happen to see it (the end of a corridor).
+      const double weight = std::max(o_.min_degenerate_weight, 1.0 - shares[i]);
+      ctx_.graph().add_factor(
+          family, std::make_shared<PointToPlaneFactor>(c.point, c.match.plane, sigma / std::sqrt(weight)),
+          {VariableRef::keyframe(id, StateBlock::Rotation), VariableRef::keyframe(id, StateBlock::Position),
+           VariableRef::keyframe(c.match.map_keyframe, StateBlock::Rotation),
+           VariableRef::keyframe(c.match.map_keyframe, StateBlock::Position)});
+    }
+    added += indices.size();
+    ctx_.diagnostics().count(family + "_factors", static_cast<std::int64_t>(indices.size()));
+  };
+  add(spread(ground, o_.max_ground_factors), o_.ground_sigma, "lidar_ground");
+  add(spread(surface, o_.max_surface_factors), o_.surface_sigma, "lidar_surface");
+  if (added == 0) ctx_.diagnostics().count("keyframes_without_factors");
+}
+
+}  // namespace lvio::lidar

@@ -1,0 +1,67 @@
+#pragma once
+// The lidar's part of the estimator: features from each scan, scan-to-map registration, and point-to-plane
+// factors (families lidar_ground and lidar_surface) on the keyframes in the core's window. It attaches the scan
+// centred on each keyframe another plugin makes; with create_keyframes it also makes keyframes itself whenever
+// no other plugin has for keyframe_interval (lidar alone, or a camera gone blind).
+#include <deque>
+#include <memory>
+#include <optional>
+
+#include "local_map.hpp"
+#include "lvio/plugin.hpp"
+#include "scan_features.hpp"
+#include "scan_registration.hpp"
+
+namespace lvio::lidar {
+
+struct OdometryOptions {
+  ScanModel model;
+  FeatureOptions features;
+  RegistrationOptions registration;
+  std::size_t map_keyframes = 3;    // lidar keyframes in the local map
+  double ground_sigma = 0.05;       // m, point-to-plane noise of ground factors
+  double surface_sigma = 0.05;      // m, of surface factors
+  std::size_t max_ground_factors = 200;   // per keyframe, spread evenly over the matches
+  std::size_t max_surface_factors = 600;  // per keyframe
+  double min_degenerate_weight = 0.05;    // floor of a factor's weight along a degenerate direction
+  double scan_tolerance = 0.05;     // s: a scan whose stamp is this close to a keyframe's is that keyframe's scan
+  bool create_keyframes = false;    // make keyframes when nobody else has for keyframe_interval
+  double keyframe_interval = 0.5;   // s
+  bool report_frames = false;       // one output pose per scan (lidar-only runs)
+  bool deskew = true;
+};
+
+class LidarOdometry {
+ public:
+  LidarOdometry(PluginContext& ctx, const Eigen::Isometry3d& T_body_lidar, OdometryOptions options);
+  void on_scan(Timestamp stamp, const PointCloud& cloud);
+  void on_keyframe(const KeyframeEvent& ev);
+  const LocalMap& map() const { return map_; }
+
+ private:
+  struct Scan {
+    Timestamp stamp;
+    std::shared_ptr<const PointCloud> cloud;
+  };
+  ScanFeatures features_of(const Scan& scan, Timestamp reference);
+  SweepMotion sweep_motion(Timestamp reference) const;
+  std::optional<Eigen::Isometry3d> predict(Timestamp t) const;
+  std::vector<Eigen::Isometry3d> map_poses() const;
+  // Registers the scan of keyframe `id` (made by anyone) and adds its factors; then the scan joins the map.
+  void attach(KeyframeId id, Timestamp stamp, const Scan& scan);
+  void add_factors(KeyframeId id, const RegistrationResult& reg);
+  void track(const Scan& scan);  // create_keyframes / report_frames: every scan
+  void remember_pose(Timestamp t, const Eigen::Isometry3d& T);
+
+  PluginContext& ctx_;
+  Eigen::Isometry3d T_body_lidar_;
+  OdometryOptions o_;
+  LocalMap map_;
+  std::deque<Scan> scans_;                 // recent scans not yet attached
+  std::deque<KeyframeEvent> waiting_;      // keyframes whose scan has not arrived
+  // The last two body poses this plugin estimated, for constant-velocity prediction and deskew without an IMU.
+  std::deque<std::pair<Timestamp, Eigen::Isometry3d>> history_;
+  bool creating_ = false;  // inside our own add_keyframe: its event is handled by the caller
+};
+
+}  // namespace lvio::lidar

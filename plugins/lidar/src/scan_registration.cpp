@@ -1,0 +1,175 @@
+#include "scan_registration.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "lvio/so3.hpp"
+
+namespace lvio::lidar {
+namespace {
+
+using Vector6 = Eigen::Matrix<double, 6, 1>;
+using Matrix6 = Eigen::Matrix<double, 6, 6>;
+
+// A map plane moved into the world: n_w · x + d_w = 0.
+struct WorldPlane {
+  Eigen::Vector3d normal;
+  double offset;
+};
+
+class Problem {
+ public:
+  Problem(const LocalMap& map, const std::vector<Eigen::Isometry3d>& T_world_map, const RegistrationOptions& o)
+      : map_(map), poses_(T_world_map), ids_(map.keyframes()), o_(o) {}
+
+  WorldPlane to_world(const PlaneMatch& m) const {
+    const auto k = static_cast<std::size_t>(std::find(ids_.begin(), ids_.end(), m.map_keyframe) - ids_.begin());
+    const Eigen::Isometry3d& T = poses_[k];
+    const Eigen::Vector3d n = T.linear() * m.plane.normal;
+    return {n, m.plane.offset - n.dot(T.translation())};
+  }
+
+  // Correspondences of one kind at pose T, outliers dropped.
+  void associate(FeatureKind kind, const std::vector<Eigen::Vector3d>& points, const Eigen::Isometry3d& T,
+                 std::vector<Correspondence>& out) const {
+    for (const auto& p : points) {
+      const auto m = map_.match(kind, T * p, poses_, o_.match);
+      if (m && std::abs(m->point_distance) <= o_.max_point_distance) out.push_back({kind, p, *m});
+    }
+  }
+
+  // Residual and Jacobian in y = (φ · lever, δp), world-frame left perturbation.
+  double residual(const Correspondence& c, const Eigen::Isometry3d& T, Vector6* J) const {
+    const WorldPlane w = to_world(c.match);
+    const Eigen::Vector3d Rp = T.linear() * c.point;
+    if (J) {
+      J->head<3>() = Rp.cross(w.normal) / o_.rotation_lever;
+      J->tail<3>() = w.normal;
+    }
+    return w.normal.dot(Rp + T.translation()) + w.offset;
+  }
+
+  double huber_weight(double r) const { return std::abs(r) <= o_.huber ? 1.0 : o_.huber / std::abs(r); }
+
+  // Information and gradient over the correspondences; returns the count used.
+  std::size_t normal_equations(const std::vector<Correspondence>& cs, const Eigen::Isometry3d& T, Matrix6& H,
+                               Vector6& g) const {
+    H.setZero();
+    g.setZero();
+    for (const auto& c : cs) {
+      Vector6 J;
+      const double r = residual(c, T, &J);
+      const double w = huber_weight(r);
+      H.noalias() += w * J * J.transpose();
+      g.noalias() += w * r * J;
+    }
+    return cs.size();
+  }
+
+ private:
+  const LocalMap& map_;
+  const std::vector<Eigen::Isometry3d>& poses_;
+  std::vector<KeyframeId> ids_;
+  const RegistrationOptions& o_;
+};
+
+void apply(Eigen::Isometry3d& T, const Vector6& y, double lever) {
+  const Eigen::Vector3d phi = y.head<3>() / lever;
+  if (phi.norm() > 0) T.linear() = Eigen::AngleAxisd(phi.norm(), phi.normalized()).toRotationMatrix() * T.linear();
+  T.translation() += y.tail<3>();
+}
+
+// One step of the two: Gauss-Newton on three of the six coordinates, with directions whose information per
+// match is below the threshold removed from the update (LOAM's solution remapping).
+void solve_step(const Problem& problem, FeatureKind kind, const std::vector<Eigen::Vector3d>& points,
+                const std::array<int, 3>& axes, const RegistrationOptions& o, Eigen::Isometry3d& T) {
+  for (int it = 0; it < o.iterations; ++it) {
+    std::vector<Correspondence> cs;
+    problem.associate(kind, points, T, cs);
+    if (cs.size() < 10) return;
+    Matrix6 H;
+    Vector6 g;
+    problem.normal_equations(cs, T, H, g);
+    Eigen::Matrix3d Hs;
+    Eigen::Vector3d gs;
+    for (int a = 0; a < 3; ++a) {
+      gs(a) = g(axes[a]);
+      for (int b = 0; b < 3; ++b) Hs(a, b) = H(axes[a], axes[b]);
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(Hs);
+    Eigen::Vector3d inv = Eigen::Vector3d::Zero();
+    for (int a = 0; a < 3; ++a)
+      if (eig.eigenvalues()(a) / static_cast<double>(cs.size()) >= o.degeneracy_threshold) inv(a) = 1.0 / eig.eigenvalues()(a);
+    const Eigen::Vector3d ys = -eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose() * gs;
+    Vector6 y = Vector6::Zero();
+    for (int a = 0; a < 3; ++a) y(axes[a]) = ys(a);
+    apply(T, y, o.rotation_lever);
+    if (ys.norm() < 1e-5) return;
+  }
+}
+
+}  // namespace
+
+int analyse_degeneracy(const std::vector<Correspondence>& correspondences, const LocalMap& map,
+                       const std::vector<Eigen::Isometry3d>& T_world_map, const Eigen::Isometry3d& T_world_scan,
+                       const RegistrationOptions& options, Vector6& eigenvalues, Matrix6& eigenvectors) {
+  const Problem problem(map, T_world_map, options);
+  Matrix6 H;
+  Vector6 g;
+  const std::size_t n = problem.normal_equations(correspondences, T_world_scan, H, g);
+  if (n == 0) {
+    eigenvalues.setZero();
+    eigenvectors.setIdentity();
+    return 6;
+  }
+  const Eigen::SelfAdjointEigenSolver<Matrix6> eig(H / static_cast<double>(n));
+  eigenvalues = eig.eigenvalues();
+  eigenvectors = eig.eigenvectors();
+  return static_cast<int>((eigenvalues.array() < options.degeneracy_threshold).count());
+}
+
+std::vector<double> degenerate_shares(const RegistrationResult& reg, const LocalMap& map,
+                                      const std::vector<Eigen::Isometry3d>& T_world_map,
+                                      const RegistrationOptions& options) {
+  std::vector<double> shares(reg.correspondences.size(), 0.0);
+  if (reg.degenerate_directions == 0) return shares;
+  const Problem problem(map, T_world_map, options);
+  const auto V = reg.eigenvectors.leftCols(reg.degenerate_directions);  // eigenvalues ascend
+  for (std::size_t i = 0; i < shares.size(); ++i) {
+    Vector6 J;
+    problem.residual(reg.correspondences[i], reg.T_world_scan, &J);
+    const double total = J.squaredNorm();
+    shares[i] = total > 0 ? (V.transpose() * J).squaredNorm() / total : 0.0;
+  }
+  return shares;
+}
+
+RegistrationResult register_scan(const ScanFeatures& scan, const LocalMap& map,
+                                 const std::vector<Eigen::Isometry3d>& T_world_map, const Eigen::Isometry3d& initial,
+                                 const RegistrationOptions& options) {
+  RegistrationResult res;
+  res.T_world_scan = initial;
+  if (map.empty()) return res;
+  const Problem problem(map, T_world_map, options);
+  // Coordinates y = (φx, φy, φz, x, y, z): ground holds roll, pitch and z, planes yaw, x and y.
+  constexpr std::array<int, 3> kGroundAxes{0, 1, 5}, kSurfaceAxes{2, 3, 4};
+  for (int round = 0; round < options.rounds; ++round) {
+    if (!scan.ground.empty()) solve_step(problem, FeatureKind::Ground, scan.ground, kGroundAxes, options, res.T_world_scan);
+    solve_step(problem, FeatureKind::Surface, scan.surface, kSurfaceAxes, options, res.T_world_scan);
+  }
+  problem.associate(FeatureKind::Ground, scan.ground, res.T_world_scan, res.correspondences);
+  res.ground_matches = res.correspondences.size();
+  problem.associate(FeatureKind::Surface, scan.surface, res.T_world_scan, res.correspondences);
+  res.surface_matches = res.correspondences.size() - res.ground_matches;
+  double sq = 0;
+  for (const auto& c : res.correspondences) sq += std::pow(problem.residual(c, res.T_world_scan, nullptr), 2);
+  const std::size_t n = res.correspondences.size();
+  res.rms = n ? std::sqrt(sq / static_cast<double>(n)) : 0;
+  res.degenerate_directions = analyse_degeneracy(res.correspondences, map, T_world_map, res.T_world_scan, options,
+                                                 res.eigenvalues, res.eigenvectors);
+  return res;
+}
+
+}  // namespace lvio::lidar

@@ -1,0 +1,58 @@
+#pragma once
+// Scan-to-map registration in the paper's two steps: ground points first move only roll, pitch and z, then plane
+// points move only yaw, x and y. Gauss-Newton with Huber weights, re-associating every iteration. Directions the
+// lidar cannot see (a corridor's axis) are found from the eigenvalues of the information and left where the
+// prediction put them, rather than wandering with noise.
+#include <Eigen/Geometry>
+#include <vector>
+
+#include "local_map.hpp"
+
+namespace lvio::lidar {
+
+struct RegistrationOptions {
+  int iterations = 6;               // Gauss-Newton iterations per step
+  int rounds = 2;                   // ground step then surface step, this many times
+  double huber = 0.1;               // m: residuals beyond get weight huber/|r|
+  double max_point_distance = 1.0;  // m: a point this far from its plane is an outlier
+  double rotation_lever = 10.0;     // m: a rotation counts as the displacement it causes at this range
+  double degeneracy_threshold = 0.001;  // information per match (m⁻² scale) below which a direction is degenerate
+  MatchOptions match;
+};
+
+struct Correspondence {
+  FeatureKind kind = FeatureKind::Surface;
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();  // in the scan's body frame
+  PlaneMatch match;
+};
+
+struct RegistrationResult {
+  Eigen::Isometry3d T_world_scan = Eigen::Isometry3d::Identity();
+  std::vector<Correspondence> correspondences;  // at the final pose, outliers dropped
+  std::size_t ground_matches = 0, surface_matches = 0;
+  double rms = 0;  // m, of the correspondences' point-to-plane distances
+  // Of the lidar information per match in world-frame (rotation · lever, translation) coordinates, ascending.
+  Eigen::Matrix<double, 6, 1> eigenvalues = Eigen::Matrix<double, 6, 1>::Zero();
+  Eigen::Matrix<double, 6, 6> eigenvectors = Eigen::Matrix<double, 6, 6>::Identity();  // columns
+  int degenerate_directions = 0;  // eigenvalues below the threshold
+};
+
+// `T_world_map[k]` is the current pose of map.keyframes()[k]; `initial` the predicted scan pose.
+RegistrationResult register_scan(const ScanFeatures& scan, const LocalMap& map,
+                                 const std::vector<Eigen::Isometry3d>& T_world_map, const Eigen::Isometry3d& initial,
+                                 const RegistrationOptions& options);
+
+// The same information analysis for any set of correspondences at a pose (the plugin re-runs it on the window's
+// factors). Returns the number of degenerate directions and fills eigenvalues/eigenvectors.
+int analyse_degeneracy(const std::vector<Correspondence>& correspondences, const LocalMap& map,
+                       const std::vector<Eigen::Isometry3d>& T_world_map, const Eigen::Isometry3d& T_world_scan,
+                       const RegistrationOptions& options, Eigen::Matrix<double, 6, 1>& eigenvalues,
+                       Eigen::Matrix<double, 6, 6>& eigenvectors);
+
+// Per correspondence of `reg`, the share of its information that lies along reg's degenerate directions, in
+// [0, 1]; all zero when the registration is well conditioned.
+std::vector<double> degenerate_shares(const RegistrationResult& reg, const LocalMap& map,
+                                      const std::vector<Eigen::Isometry3d>& T_world_map,
+                                      const RegistrationOptions& options);
+
+}  // namespace lvio::lidar
