@@ -4,7 +4,7 @@ on real images: the synced images are already rectified, as odometry's are.
 
     kitti_odometry_from_raw.py RAW_DRIVE_DIR OUT_DIR [SEQUENCE]
 
-Writes OUT_DIR/sequences/NN/{image_0,image_1 (symlinked frames), calib.txt, times.txt} and OUT_DIR/poses/NN.txt:
+Writes OUT_DIR/sequences/NN/{image_0,image_1,velodyne (symlinked frames), calib.txt, times.txt} and OUT_DIR/poses/NN.txt:
 P0..P3 are the drive's P_rect_00..03, Tr maps Velodyne points into the rectified cam0 frame, and the poses are
 the devkit OXTS poses moved from the IMU to the rectified left camera, relative to its first pose.
 """
@@ -60,12 +60,13 @@ def main():
     seq_dir = os.path.join(out, "sequences", seq)
     os.makedirs(seq_dir, exist_ok=True)
     os.makedirs(os.path.join(out, "poses"), exist_ok=True)
-    for src, dst in (("image_00", "image_0"), ("image_01", "image_1")):
+    for src, dst in (("image_00", "image_0"), ("image_01", "image_1"), ("velodyne_points", "velodyne")):
         # Odometry names frames with 6 digits, raw with 10: link file by file.
         os.makedirs(os.path.join(seq_dir, dst), exist_ok=True)
         src_dir = os.path.abspath(os.path.join(drive, src, "data"))
         for name in sorted(os.listdir(src_dir)):
-            link = os.path.join(seq_dir, dst, f"{int(name[:-4]):06d}.png")
+            stem, ext = os.path.splitext(name)
+            link = os.path.join(seq_dir, dst, f"{int(stem):06d}{ext}")
             if not os.path.lexists(link):
                 os.symlink(os.path.join(src_dir, name), link)
     with open(os.path.join(seq_dir, "calib.txt"), "w") as f:

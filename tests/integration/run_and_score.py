@@ -38,6 +38,32 @@ def endpoint_drift_pct(gt, est):
     return 100.0 * np.linalg.norm(rel_end(g) - rel_end(e)) / length
 
 
+def slerp(q0, q1, f):
+    d = np.dot(q0, q1)
+    if d < 0:
+        q1, d = -q1, -d
+    if d > 0.9995:
+        q = q0 + f * (q1 - q0)
+    else:
+        th = np.arccos(d)
+        q = (np.sin((1 - f) * th) * q0 + np.sin(f * th) * q1) / np.sin(th)
+    return q / np.linalg.norm(q)
+
+
+def resample(gt, stamps):
+    """The ground truth at the estimate's stamps (position linear, rotation slerp), for an estimate whose frames
+    are another sensor's than the ground truth's (lidar scans against camera-stamped OXTS poses, a few ms apart)."""
+    rows = []
+    for t in stamps:
+        if t < gt[0, 0] or t > gt[-1, 0]:
+            continue
+        i = min(max(int(np.searchsorted(gt[:, 0], t)), 1), len(gt) - 1)
+        a, b = gt[i - 1], gt[i]
+        f = (t - a[0]) / (b[0] - a[0])
+        rows.append(np.concatenate([[t], a[1:4] + f * (b[1:4] - a[1:4]), slerp(a[4:8], b[4:8], f)]))
+    return np.array(rows)
+
+
 def quat_to_rot(q):
     x, y, z, w = q / np.linalg.norm(q)
     return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
@@ -55,6 +81,8 @@ def main():
     ap.add_argument("--set", action="append", default=[], help="fusion_host --set override")
     ap.add_argument("--check", action="append", default=[], help="FIGURE OP BOUND, e.g. ate_rmse_m<=0.5")
     ap.add_argument("--kitti", action="store_true", help="also the KITTI devkit metric")
+    ap.add_argument("--gt-at-estimate", action="store_true",
+                    help="interpolate the ground truth at the estimate's stamps (frames of another sensor)")
     a = ap.parse_args()
 
     cmd = [f"{a.bin}/fusion_host", a.config, "--dataset", a.dataset, "--output", a.out, "--quiet"]
@@ -65,6 +93,11 @@ def main():
     if run.returncode != 0:
         sys.exit(f"FAIL: fusion_host exited with {run.returncode}")
     gt = a.gt or f"{a.out}/ground_truth.tum"
+    if a.gt_at_estimate:
+        est_stamps = read_tum(f"{a.out}/trajectory.tum")[:, 0]
+        resampled = f"{a.out}/ground_truth_at_estimate.tum"
+        np.savetxt(resampled, resample(read_tum(gt), est_stamps), fmt="%.9f")
+        gt = resampled
     eval_cmd = [f"{a.bin}/fusion_eval", gt, f"{a.out}/trajectory.tum", "--json"] + (["--kitti"] if a.kitti else [])
     ev = json.loads(subprocess.run(eval_cmd, check=True, capture_output=True, text=True).stdout)
     summary = json.load(open(f"{a.out}/summary.json"))

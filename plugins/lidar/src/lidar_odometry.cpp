@@ -65,8 +65,19 @@ SweepMotion LidarOdometry::sweep_motion(Timestamp reference) const {
 
 ScanFeatures LidarOdometry::features_of(const Scan& scan, Timestamp reference) {
   ScopedTimer timer(ctx_.diagnostics(), "features");
-  ScanFeatures f = extract_features(*scan.cloud, T_body_lidar_, to_seconds(scan.stamp - reference),
-                                    sweep_motion(reference), o_.model, o_.features);
+  // Ground segmentation needs "up" as z: features are extracted in a level frame L (body rotated so that body_up
+  // is z, e.g. KITTI odometry's cam0 body with y down) and brought back to the body frame.
+  const Eigen::Matrix3d R_level_body = Eigen::Quaterniond::FromTwoVectors(o_.body_up, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  Eigen::Isometry3d T_level_body = Eigen::Isometry3d::Identity();
+  T_level_body.linear() = R_level_body;
+  SweepMotion motion = sweep_motion(reference);
+  if (motion)
+    motion = [motion, T_level_body](double dt) { return T_level_body * motion(dt) * T_level_body.inverse(); };
+  ScanFeatures f = extract_features(*scan.cloud, T_level_body * T_body_lidar_, to_seconds(scan.stamp - reference),
+                                    motion, o_.model, o_.features);
+  for (auto* set : {&f.ground, &f.surface})
+    for (auto& p : *set) p = R_level_body.transpose() * p;
+  f.ground_plane.head<3>() = R_level_body.transpose() * f.ground_plane.head<3>();
   if (!f.warning.empty()) {
     ctx_.diagnostics().warn(f.ground.empty() ? "no_ground" : "no_planes", f.warning);
     ctx_.diagnostics().count(f.ground.empty() ? "scans_without_ground" : "scans_without_planes");
@@ -108,11 +119,12 @@ void LidarOdometry::on_scan(Timestamp stamp, const PointCloud& cloud) {
   }
   scans_.push_back(scan);
   while (scans_.size() > 3) scans_.pop_front();
-  if (o_.create_keyframes || o_.report_frames) track(scans_.back());
+  if (!first_scan_) first_scan_ = stamp;
+  if (o_.keyframes != OdometryOptions::KeyframePolicy::Never || o_.report_frames) track(scans_.back());
 }
 
 void LidarOdometry::on_keyframe(const KeyframeEvent& ev) {
-  if (creating_) return;
+  if (ev.created_by == ctx_.instance_name()) return;  // track() attached its scan already
   const auto near = std::find_if(scans_.begin(), scans_.end(), [&](const Scan& s) {
     return std::abs(to_seconds(s.stamp - ev.stamp)) <= o_.scan_tolerance;
   });
@@ -139,9 +151,12 @@ void LidarOdometry::attach(KeyframeId id, Timestamp stamp, const Scan& scan) {
 }
 
 void LidarOdometry::track(const Scan& scan) {
+  using Policy = OdometryOptions::KeyframePolicy;
   const auto latest = ctx_.graph().latest_keyframe();
-  const bool need_keyframe = o_.create_keyframes && (!latest || scan.stamp - latest->stamp >=
-                                                                    from_seconds(o_.keyframe_interval * 0.99));
+  const Timestamp interval = from_seconds(o_.keyframe_interval * 0.99);
+  const bool need_keyframe =
+      (o_.keyframes == Policy::Always && (!latest || scan.stamp - latest->stamp >= interval)) ||
+      (o_.keyframes == Policy::WhenIdle && scan.stamp - (latest ? latest->stamp : *first_scan_) >= interval);
   if (!need_keyframe && !o_.report_frames) return;
   if (latest && scan.stamp <= latest->stamp) return;  // that keyframe's scan was attached already
   const ScanFeatures f = features_of(scan, scan.stamp);
@@ -162,9 +177,7 @@ void LidarOdometry::track(const Scan& scan) {
   if (history_.size() == 2)
     s.velocity = (history_.back().second.translation() - history_.front().second.translation()) /
                  to_seconds(history_.back().first - history_.front().first);
-  creating_ = true;
   const KeyframeId id = ctx_.add_keyframe(s);
-  creating_ = false;
   if (!map_.empty()) add_factors(id, reg);
   map_.insert(id, f);
   ctx_.diagnostics().count("keyframes");
@@ -172,6 +185,10 @@ void LidarOdometry::track(const Scan& scan) {
 }
 
 void LidarOdometry::add_factors(KeyframeId id, const RegistrationResult& reg) {
+  if (reg.correspondences.empty()) {
+    ctx_.diagnostics().count("keyframes_without_factors");
+    return ctx_.diagnostics().warn("no_matches", "a scan matched nothing in the local map; no lidar factors");
+  }
   if (reg.degenerate_directions > 0) {
     ctx_.diagnostics().count("degenerate_scans");
     ctx_.diagnostics().warn("degenerate", "lidar registration degenerate in " + std::to_string(reg.degenerate_directions) +
@@ -182,7 +199,6 @@ void LidarOdometry::add_factors(KeyframeId id, const RegistrationResult& reg) {
   std::vector<std::size_t> ground, surface;
   for (std::size_t i = 0; i < reg.correspondences.size(); ++i)
     (reg.correspondences[i].kind == FeatureKind::Ground ? ground : surface).push_back(i);
-  std::size_t added = 0;
   const auto add = [&](const std::vector<std::size_t>& indices, double sigma, const std::string& family) {
     for (std::size_t i : indices) {
       const Correspondence& c = reg.correspondences[i];
@@ -195,12 +211,10 @@ void LidarOdometry::add_factors(KeyframeId id, const RegistrationResult& reg) {
            VariableRef::keyframe(c.match.map_keyframe, StateBlock::Rotation),
            VariableRef::keyframe(c.match.map_keyframe, StateBlock::Position)});
     }
-    added += indices.size();
     ctx_.diagnostics().count(family + "_factors", static_cast<std::int64_t>(indices.size()));
   };
   add(spread(ground, o_.max_ground_factors), o_.ground_sigma, "lidar_ground");
   add(spread(surface, o_.max_surface_factors), o_.surface_sigma, "lidar_surface");
-  if (added == 0) ctx_.diagnostics().count("keyframes_without_factors");
 }
 
 }  // namespace lvio::lidar

@@ -1,8 +1,8 @@
 #pragma once
 // The lidar's part of the estimator: features from each scan, scan-to-map registration, and point-to-plane
 // factors (families lidar_ground and lidar_surface) on the keyframes in the core's window. It attaches the scan
-// centred on each keyframe another plugin makes; with create_keyframes it also makes keyframes itself whenever
-// no other plugin has for keyframe_interval (lidar alone, or a camera gone blind).
+// centred on each keyframe another plugin makes, and can make keyframes itself (lidar alone, or a camera gone
+// blind).
 #include <deque>
 #include <memory>
 #include <optional>
@@ -25,10 +25,14 @@ struct OdometryOptions {
   std::size_t max_surface_factors = 600;  // per keyframe
   double min_degenerate_weight = 0.05;    // floor of a factor's weight along a degenerate direction
   double scan_tolerance = 0.05;     // s: a scan whose stamp is this close to a keyframe's is that keyframe's scan
-  bool create_keyframes = false;    // make keyframes when nobody else has for keyframe_interval
+  // never: only attach scans to other plugins' keyframes; always: a keyframe every keyframe_interval from the
+  // first scan on (lidar alone, lidar + IMU); when_idle: only once no keyframe came for keyframe_interval (a camera
+  // gone blind).
+  enum class KeyframePolicy { Never, Always, WhenIdle } keyframes = KeyframePolicy::Never;
   double keyframe_interval = 0.5;   // s
   bool report_frames = false;       // one output pose per scan (lidar-only runs)
   bool deskew = true;
+  Eigen::Vector3d body_up = Eigen::Vector3d::UnitZ();  // "up" in the body frame, for the ground (unit)
 };
 
 class LidarOdometry {
@@ -61,7 +65,7 @@ class LidarOdometry {
   std::deque<KeyframeEvent> waiting_;      // keyframes whose scan has not arrived
   // The last two body poses this plugin estimated, for constant-velocity prediction and deskew without an IMU.
   std::deque<std::pair<Timestamp, Eigen::Isometry3d>> history_;
-  bool creating_ = false;  // inside our own add_keyframe: its event is handled by the caller
+  std::optional<Timestamp> first_scan_;
 };
 
 }  // namespace lvio::lidar

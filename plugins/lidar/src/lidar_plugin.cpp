@@ -1,5 +1,7 @@
 // The plugin glue: parameters, calibration, subscriptions and the two factor families. The work is in
 // LidarOdometry.
+#include <pcl/console/print.h>
+
 #include <memory>
 
 #include "lidar_odometry.hpp"
@@ -38,7 +40,7 @@ class LidarPlugin final : public Plugin {
         P::real("max_point_distance", 1.0, "m", "a point this far from its plane is an outlier", 0.01, 100),
         P::real("huber", 0.1, "m", "Huber threshold of registration and of both lidar families", 0.001, 100),
         P::integer("iterations", 6, "iterations", "Gauss-Newton iterations per registration step", 1, 1000),
-        P::real("degeneracy_threshold", 0.03, "",
+        P::real("degeneracy_threshold", 0.001, "",
                 "information per match (rotations as displacement at 10 m) below which a direction is degenerate",
                 0, 1e6),
         P::real("ground_sigma", 0.05, "m", "point-to-plane noise of ground factors", 1e-4, 100),
@@ -46,10 +48,14 @@ class LidarPlugin final : public Plugin {
         P::integer("max_ground_factors", 200, "factors", "ground factors per keyframe", 0, 1000000),
         P::integer("max_surface_factors", 600, "factors", "surface factors per keyframe", 0, 1000000),
         P::real("scan_tolerance", 0.05, "s", "a scan this close to a keyframe's stamp is that keyframe's scan", 0, 10),
-        P::boolean("create_keyframes", false, "make a keyframe when no plugin has for keyframe_interval"),
+        P::text("create_keyframes", "never",
+                "never: attach scans to other plugins' keyframes; always: a keyframe every keyframe_interval "
+                "(lidar alone, lidar + IMU); when_idle: only when no keyframe came for keyframe_interval",
+                {"never", "always", "when_idle"}),
         P::real("keyframe_interval", 0.5, "s", "see create_keyframes", 0.01, 3600),
         P::boolean("report_frames", false, "report one output pose per scan (when no camera reports frames)"),
         P::boolean("deskew", true, "undo the motion during a sweep (IMU prediction, else constant velocity)"),
+        P::reals("body_up", "[0, 0, 1]", "", "the up direction in the body frame (KITTI odometry's cam0: [0, -1, 0])"),
     };
     return s;
   }
@@ -77,10 +83,19 @@ class LidarPlugin final : public Plugin {
     o.max_ground_factors = static_cast<std::size_t>(p.get_int("max_ground_factors"));
     o.max_surface_factors = static_cast<std::size_t>(p.get_int("max_surface_factors"));
     o.scan_tolerance = p.get_double("scan_tolerance");
-    o.create_keyframes = p.get_bool("create_keyframes");
+    const std::string& policy = p.get_string("create_keyframes");
+    using Policy = OdometryOptions::KeyframePolicy;
+    o.keyframes = policy == "always" ? Policy::Always : policy == "when_idle" ? Policy::WhenIdle : Policy::Never;
     o.keyframe_interval = p.get_double("keyframe_interval");
     o.report_frames = p.get_bool("report_frames");
     o.deskew = p.get_bool("deskew");
+    const auto& up = p.get_doubles("body_up");
+    if (up.size() != 3 || Eigen::Vector3d(up[0], up[1], up[2]).norm() < 1e-6)
+      throw ConfigError(p.where("body_up") + ": expected a non-zero 3-vector [x, y, z]");
+    o.body_up = Eigen::Vector3d(up[0], up[1], up[2]).normalized();
+    o.registration.world_up = o.body_up;  // the world is the first keyframe's body frame, or level with it
+    // A failed ground fit is reported by the plugin as one warning kind; PCL would print each one to stderr.
+    pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
 
     for (const auto& [family, sigma] : {std::pair{"lidar_ground", o.ground_sigma}, {"lidar_surface", o.surface_sigma}}) {
       FamilyOptions f;

@@ -4,105 +4,108 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include <algorithm>
 #include <array>
-#include <limits>
+#include <map>
 #include <stdexcept>
 
 namespace lvio::lidar {
 namespace {
 
-struct FeatureTree {
+struct KindTree {
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud{new pcl::PointCloud<pcl::PointXYZ>};
+  std::vector<KeyframeId> owner;  // per point
   pcl::KdTreeFLANN<pcl::PointXYZ> tree;
-
-  void build(const std::vector<Eigen::Vector3d>& points) {
-    cloud->reserve(points.size());
-    for (const auto& p : points)
-      cloud->push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())));
-    if (!cloud->empty()) tree.setInputCloud(cloud);
-  }
 };
 
 }  // namespace
 
-struct LocalMap::Keyframe {
-  KeyframeId id = 0;
-  FeatureTree ground, surface;
-  const FeatureTree& of(FeatureKind k) const { return k == FeatureKind::Ground ? ground : surface; }
+struct WorldMap::Impl {
+  std::array<KindTree, 2> trees;  // by FeatureKind
+  std::map<KeyframeId, Eigen::Isometry3d> poses;
+  const KindTree& of(FeatureKind k) const { return trees[k == FeatureKind::Ground ? 0 : 1]; }
 };
 
 LocalMap::LocalMap(std::size_t capacity) : capacity_(capacity) {
   if (capacity == 0) throw std::invalid_argument("LocalMap: capacity must be at least 1");
 }
-LocalMap::~LocalMap() = default;
-LocalMap::LocalMap(LocalMap&&) noexcept = default;
-LocalMap& LocalMap::operator=(LocalMap&&) noexcept = default;
 
 void LocalMap::insert(KeyframeId id, const ScanFeatures& features) {
-  auto kf = std::make_unique<Keyframe>();
-  kf->id = id;
-  kf->ground.build(features.ground);
-  kf->surface.build(features.surface);
-  keyframes_.push_back(std::move(kf));
+  keyframes_.push_back({id, features.ground, features.surface});
   while (keyframes_.size() > capacity_) keyframes_.pop_front();
 }
 
-bool LocalMap::empty() const { return keyframes_.empty(); }
-
 std::vector<KeyframeId> LocalMap::keyframes() const {
   std::vector<KeyframeId> ids;
-  for (const auto& k : keyframes_) ids.push_back(k->id);
+  for (const auto& k : keyframes_) ids.push_back(k.id);
   return ids;
 }
 
 std::size_t LocalMap::point_count(FeatureKind kind) const {
   std::size_t n = 0;
-  for (const auto& k : keyframes_) n += k->of(kind).cloud->size();
+  for (const auto& k : keyframes_) n += (kind == FeatureKind::Ground ? k.ground : k.surface).size();
   return n;
 }
 
-std::optional<PlaneMatch> LocalMap::match(FeatureKind kind, const Eigen::Vector3d& point_world,
-                                          const std::vector<Eigen::Isometry3d>& T_world_map,
-                                          const MatchOptions& options) const {
+WorldMap LocalMap::in_world(const std::vector<Eigen::Isometry3d>& T_world_map) const {
   if (T_world_map.size() != keyframes_.size())
-    throw std::invalid_argument("LocalMap::match: one pose per map keyframe expected");
-  const double max_sq = options.max_neighbour_distance * options.max_neighbour_distance;
-  std::optional<PlaneMatch> best;
-  double best_spread = std::numeric_limits<double>::infinity();
-  const int k_query = 3 + std::max(0, options.check_neighbours);
-  std::vector<int> index(static_cast<std::size_t>(k_query));
-  std::vector<float> sq(static_cast<std::size_t>(k_query));
+    throw std::invalid_argument("LocalMap::in_world: one pose per map keyframe expected");
+  WorldMap w;
   for (std::size_t k = 0; k < keyframes_.size(); ++k) {
-    const FeatureTree& t = keyframes_[k]->of(kind);
-    if (t.cloud->size() < 3) continue;
-    const Eigen::Vector3d q = T_world_map[k].inverse() * point_world;
-    const pcl::PointXYZ query(static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z()));
-    if (t.tree.nearestKSearch(query, k_query, index, sq) < k_query || sq[2] > max_sq) continue;
-    const double spread = static_cast<double>(sq[0]) + sq[1] + sq[2];
-    if (spread >= best_spread) continue;
-    std::array<Eigen::Vector3d, 3> v;
-    for (int i = 0; i < 3; ++i) v[i] = (*t.cloud)[static_cast<std::size_t>(index[i])].getVector3fMap().cast<double>();
-    const Eigen::Vector3d e1 = v[1] - v[0], e2 = v[2] - v[0], e3 = v[2] - v[1];
-    const Eigen::Vector3d n = e1.cross(e2);
-    // |e1 × e2| is twice the area; over the largest product of two edges it is the sine of the smallest angle,
-    // small for a sliver or a needle, whose plane is ill-defined.
-    const double longest = std::max({e1.norm() * e2.norm(), e1.norm() * e3.norm(), e2.norm() * e3.norm()});
-    if (longest <= 0 || n.norm() / longest < options.min_corner_sine) continue;
-    PlaneMatch m;
-    m.map_keyframe = keyframes_[k]->id;
-    m.plane.normal = n.normalized();
-    m.plane.offset = -m.plane.normal.dot(v[0]);
-    bool flat = true;
-    for (int i = 3; i < k_query && flat; ++i)
-      flat = std::abs(m.plane.distance((*t.cloud)[static_cast<std::size_t>(index[static_cast<std::size_t>(i)])]
-                                           .getVector3fMap()
-                                           .cast<double>())) <= options.max_plane_deviation;
-    if (!flat) continue;
-    m.point_distance = m.plane.distance(q);
-    best = m;
-    best_spread = spread;
+    const Keyframe& kf = keyframes_[k];
+    w.impl_->poses[kf.id] = T_world_map[k];
+    for (FeatureKind kind : {FeatureKind::Ground, FeatureKind::Surface}) {
+      KindTree& t = w.impl_->trees[kind == FeatureKind::Ground ? 0 : 1];
+      for (const auto& p : kind == FeatureKind::Ground ? kf.ground : kf.surface) {
+        const Eigen::Vector3f q = (T_world_map[k] * p).cast<float>();
+        t.cloud->push_back(pcl::PointXYZ(q.x(), q.y(), q.z()));
+        t.owner.push_back(kf.id);
+      }
+    }
   }
-  return best;
+  for (auto& t : w.impl_->trees)
+    if (!t.cloud->empty()) t.tree.setInputCloud(t.cloud);
+  return w;
+}
+
+WorldMap::WorldMap() : impl_(std::make_unique<Impl>()) {}
+WorldMap::~WorldMap() = default;
+WorldMap::WorldMap(WorldMap&&) noexcept = default;
+
+const Eigen::Isometry3d& WorldMap::pose_of(KeyframeId id) const { return impl_->poses.at(id); }
+
+std::optional<PlaneMatch> WorldMap::match(FeatureKind kind, const Eigen::Vector3d& point_world,
+                                          const MatchOptions& options) const {
+  const KindTree& t = impl_->of(kind);
+  const int k_query = 3 + std::max(0, options.check_neighbours);
+  if (static_cast<int>(t.cloud->size()) < k_query) return std::nullopt;
+  // Thread-local scratch: a registration makes thousands of queries and the vectors would be reallocated each time.
+  thread_local std::vector<int> index;
+  thread_local std::vector<float> sq;
+  const pcl::PointXYZ query(static_cast<float>(point_world.x()), static_cast<float>(point_world.y()),
+                            static_cast<float>(point_world.z()));
+  const double max_sq = options.max_neighbour_distance * options.max_neighbour_distance;
+  if (t.tree.nearestKSearch(query, k_query, index, sq) < k_query || sq[2] > max_sq) return std::nullopt;
+  const auto at = [&](int i) { return (*t.cloud)[static_cast<std::size_t>(index[static_cast<std::size_t>(i)])].getVector3fMap().cast<double>(); };
+  const Eigen::Vector3d a = at(0), b = at(1), c = at(2);
+  const Eigen::Vector3d e1 = b - a, e2 = c - a, e3 = c - b;
+  const Eigen::Vector3d n = e1.cross(e2);
+  // |e1 × e2| is twice the area; over the largest product of two edges it is the sine of the smallest angle,
+  // small for a sliver or a needle, whose plane is ill-defined.
+  const double longest = std::max({e1.norm() * e2.norm(), e1.norm() * e3.norm(), e2.norm() * e3.norm()});
+  if (longest <= 0 || n.norm() / longest < options.min_corner_sine) return std::nullopt;
+  Plane world{n.normalized(), 0};
+  world.offset = -world.normal.dot(a);
+  for (int i = 3; i < k_query; ++i)
+    if (std::abs(world.distance(at(i))) > options.max_plane_deviation) return std::nullopt;
+
+  PlaneMatch m;
+  m.map_keyframe = t.owner[static_cast<std::size_t>(index[0])];
+  const Eigen::Isometry3d& T = impl_->poses.at(m.map_keyframe);
+  m.plane.normal = T.linear().transpose() * world.normal;
+  m.plane.offset = world.offset + world.normal.dot(T.translation());
+  m.point_distance = world.distance(point_world);
+  return m;
 }
 
 }  // namespace lvio::lidar

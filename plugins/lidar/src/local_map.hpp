@@ -1,7 +1,7 @@
 #pragma once
-// The local map: the features of the last few lidar keyframes, each kept in its own body frame with its own
-// k-d trees, so a window solve that moves a keyframe never forces a rebuild; queries bring the point into each
-// keyframe's frame instead.
+// The local map: the features of the last few lidar keyframes, each kept in its own body frame so that a window
+// solve moving a keyframe moves its points with it. Queries go through a WorldMap: every keyframe's points put in
+// the world at the poses of the moment, one k-d tree per feature kind.
 #include <Eigen/Geometry>
 #include <deque>
 #include <memory>
@@ -16,10 +16,10 @@ namespace lvio::lidar {
 
 enum class FeatureKind { Ground, Surface };
 
-// A plane for one scan point, in the body frame of the map keyframe its three points came from.
+// A plane for one scan point, in the body frame of the map keyframe its nearest point came from.
 struct PlaneMatch {
   KeyframeId map_keyframe = 0;
-  Plane plane;              // in the map keyframe's body frame
+  Plane plane;                // in the map keyframe's body frame
   double point_distance = 0;  // the scan point's signed distance to it, m
 };
 
@@ -30,28 +30,43 @@ struct MatchOptions {
   double max_plane_deviation = 0.05;    // m: how far those may be from the plane through the 3
 };
 
+class WorldMap;
+
 class LocalMap {
  public:
   explicit LocalMap(std::size_t capacity);
-  ~LocalMap();
-  LocalMap(LocalMap&&) noexcept;
-  LocalMap& operator=(LocalMap&&) noexcept;
-
   // Adds a keyframe's features (body frame); the oldest keyframe leaves once there are more than `capacity`.
   void insert(KeyframeId id, const ScanFeatures& features);
-  bool empty() const;
+  bool empty() const { return keyframes_.empty(); }
   std::vector<KeyframeId> keyframes() const;  // oldest first
   std::size_t point_count(FeatureKind kind) const;
-
-  // `T_world_map[k]` is the current pose of keyframes()[k]. Among the keyframes, takes the one whose 3 nearest
-  // points of `kind` are nearest to `point_world`, and the plane through them.
-  std::optional<PlaneMatch> match(FeatureKind kind, const Eigen::Vector3d& point_world,
-                                  const std::vector<Eigen::Isometry3d>& T_world_map, const MatchOptions& options) const;
+  // `T_world_map[k]` is the current pose of keyframes()[k].
+  WorldMap in_world(const std::vector<Eigen::Isometry3d>& T_world_map) const;
 
  private:
-  struct Keyframe;
+  struct Keyframe {
+    KeyframeId id;
+    std::vector<Eigen::Vector3d> ground, surface;
+  };
   std::size_t capacity_;
-  std::deque<std::unique_ptr<Keyframe>> keyframes_;
+  std::deque<Keyframe> keyframes_;
+};
+
+// The local map frozen at one set of keyframe poses, for the many queries of one registration.
+class WorldMap {
+ public:
+  ~WorldMap();
+  WorldMap(WorldMap&&) noexcept;
+  // The plane through the 3 nearest points of `kind`, expressed in the frame of the keyframe the nearest came from.
+  std::optional<PlaneMatch> match(FeatureKind kind, const Eigen::Vector3d& point_world, const MatchOptions& options) const;
+  // The pose the map was frozen at of one of its keyframes.
+  const Eigen::Isometry3d& pose_of(KeyframeId id) const;
+
+ private:
+  friend class LocalMap;
+  WorldMap();
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace lvio::lidar

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <map>
 
 #include "lvio/so3.hpp"
 
@@ -21,12 +22,16 @@ struct WorldPlane {
 
 class Problem {
  public:
-  Problem(const LocalMap& map, const std::vector<Eigen::Isometry3d>& T_world_map, const RegistrationOptions& o)
-      : map_(map), poses_(T_world_map), ids_(map.keyframes()), o_(o) {}
+  // `world` may be null when only residuals of existing correspondences are needed.
+  Problem(const LocalMap& map, const std::vector<Eigen::Isometry3d>& T_world_map, const WorldMap* world,
+          const RegistrationOptions& o)
+      : world_(world), o_(o) {
+    const auto ids = map.keyframes();
+    for (std::size_t k = 0; k < ids.size(); ++k) poses_[ids[k]] = T_world_map[k];
+  }
 
   WorldPlane to_world(const PlaneMatch& m) const {
-    const auto k = static_cast<std::size_t>(std::find(ids_.begin(), ids_.end(), m.map_keyframe) - ids_.begin());
-    const Eigen::Isometry3d& T = poses_[k];
+    const Eigen::Isometry3d& T = poses_.at(m.map_keyframe);
     const Eigen::Vector3d n = T.linear() * m.plane.normal;
     return {n, m.plane.offset - n.dot(T.translation())};
   }
@@ -35,7 +40,7 @@ class Problem {
   void associate(FeatureKind kind, const std::vector<Eigen::Vector3d>& points, const Eigen::Isometry3d& T,
                  std::vector<Correspondence>& out) const {
     for (const auto& p : points) {
-      const auto m = map_.match(kind, T * p, poses_, o_.match);
+      const auto m = world_->match(kind, T * p, o_.match);
       if (m && std::abs(m->point_distance) <= o_.max_point_distance) out.push_back({kind, p, *m});
     }
   }
@@ -69,11 +74,19 @@ class Problem {
   }
 
  private:
-  const LocalMap& map_;
-  const std::vector<Eigen::Isometry3d>& poses_;
-  std::vector<KeyframeId> ids_;
+  const WorldMap* world_;
+  std::map<KeyframeId, Eigen::Isometry3d> poses_;
   const RegistrationOptions& o_;
 };
+
+// Every k-th point so that at most `limit` remain, spread over the whole set.
+std::vector<Eigen::Vector3d> spread(const std::vector<Eigen::Vector3d>& v, std::size_t limit) {
+  if (v.size() <= limit) return v;
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(limit);
+  for (std::size_t i = 0; i < limit; ++i) out.push_back(v[i * v.size() / limit]);
+  return out;
+}
 
 void apply(Eigen::Isometry3d& T, const Vector6& y, double lever) {
   const Eigen::Vector3d phi = y.head<3>() / lever;
@@ -92,6 +105,13 @@ void solve_step(const Problem& problem, FeatureKind kind, const std::vector<Eige
     Matrix6 H;
     Vector6 g;
     problem.normal_equations(cs, T, H, g);
+    // Into the level frame, whose z is the world's up: that is where roll, pitch and z are the ground's axes.
+    Matrix6 B = Matrix6::Zero();
+    const Eigen::Matrix3d level = Eigen::Quaterniond::FromTwoVectors(o.world_up, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    B.topLeftCorner<3, 3>() = level;
+    B.bottomRightCorner<3, 3>() = level;
+    H = B * H * B.transpose();
+    g = B * g;
     Eigen::Matrix3d Hs;
     Eigen::Vector3d gs;
     for (int a = 0; a < 3; ++a) {
@@ -105,7 +125,7 @@ void solve_step(const Problem& problem, FeatureKind kind, const std::vector<Eige
     const Eigen::Vector3d ys = -eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose() * gs;
     Vector6 y = Vector6::Zero();
     for (int a = 0; a < 3; ++a) y(axes[a]) = ys(a);
-    apply(T, y, o.rotation_lever);
+    apply(T, B.transpose() * y, o.rotation_lever);
     if (ys.norm() < 1e-5) return;
   }
 }
@@ -115,7 +135,7 @@ void solve_step(const Problem& problem, FeatureKind kind, const std::vector<Eige
 int analyse_degeneracy(const std::vector<Correspondence>& correspondences, const LocalMap& map,
                        const std::vector<Eigen::Isometry3d>& T_world_map, const Eigen::Isometry3d& T_world_scan,
                        const RegistrationOptions& options, Vector6& eigenvalues, Matrix6& eigenvectors) {
-  const Problem problem(map, T_world_map, options);
+  const Problem problem(map, T_world_map, nullptr, options);
   Matrix6 H;
   Vector6 g;
   const std::size_t n = problem.normal_equations(correspondences, T_world_scan, H, g);
@@ -135,7 +155,7 @@ std::vector<double> degenerate_shares(const RegistrationResult& reg, const Local
                                       const RegistrationOptions& options) {
   std::vector<double> shares(reg.correspondences.size(), 0.0);
   if (reg.degenerate_directions == 0) return shares;
-  const Problem problem(map, T_world_map, options);
+  const Problem problem(map, T_world_map, nullptr, options);
   const auto V = reg.eigenvectors.leftCols(reg.degenerate_directions);  // eigenvalues ascend
   for (std::size_t i = 0; i < shares.size(); ++i) {
     Vector6 J;
@@ -152,16 +172,19 @@ RegistrationResult register_scan(const ScanFeatures& scan, const LocalMap& map,
   RegistrationResult res;
   res.T_world_scan = initial;
   if (map.empty()) return res;
-  const Problem problem(map, T_world_map, options);
-  // Coordinates y = (φx, φy, φz, x, y, z): ground holds roll, pitch and z, planes yaw, x and y.
+  const WorldMap world = map.in_world(T_world_map);
+  const Problem problem(map, T_world_map, &world, options);
+  const std::vector<Eigen::Vector3d> ground = spread(scan.ground, options.max_ground_points);
+  const std::vector<Eigen::Vector3d> surface = spread(scan.surface, options.max_surface_points);
+  // Level coordinates y = (φx, φy, φz, x, y, z): ground holds roll, pitch and z, planes yaw, x and y.
   constexpr std::array<int, 3> kGroundAxes{0, 1, 5}, kSurfaceAxes{2, 3, 4};
   for (int round = 0; round < options.rounds; ++round) {
-    if (!scan.ground.empty()) solve_step(problem, FeatureKind::Ground, scan.ground, kGroundAxes, options, res.T_world_scan);
-    solve_step(problem, FeatureKind::Surface, scan.surface, kSurfaceAxes, options, res.T_world_scan);
+    if (!ground.empty()) solve_step(problem, FeatureKind::Ground, ground, kGroundAxes, options, res.T_world_scan);
+    solve_step(problem, FeatureKind::Surface, surface, kSurfaceAxes, options, res.T_world_scan);
   }
-  problem.associate(FeatureKind::Ground, scan.ground, res.T_world_scan, res.correspondences);
+  problem.associate(FeatureKind::Ground, ground, res.T_world_scan, res.correspondences);
   res.ground_matches = res.correspondences.size();
-  problem.associate(FeatureKind::Surface, scan.surface, res.T_world_scan, res.correspondences);
+  problem.associate(FeatureKind::Surface, surface, res.T_world_scan, res.correspondences);
   res.surface_matches = res.correspondences.size() - res.ground_matches;
   double sq = 0;
   for (const auto& c : res.correspondences) sq += std::pow(problem.residual(c, res.T_world_scan, nullptr), 2);

@@ -16,7 +16,10 @@ struct RegistrationOptions {
   double huber = 0.1;               // m: residuals beyond get weight huber/|r|
   double max_point_distance = 1.0;  // m: a point this far from its plane is an outlier
   double rotation_lever = 10.0;     // m: a rotation counts as the displacement it causes at this range
-  double degeneracy_threshold = 0.001;  // information per match (m⁻² scale) below which a direction is degenerate
+  double degeneracy_threshold = 0.001;  // information per match below which a direction is degenerate
+  Eigen::Vector3d world_up = Eigen::Vector3d::UnitZ();  // unit; the two steps' axes are about it
+  std::size_t max_ground_points = 400;   // scan points registered, spread evenly over the features
+  std::size_t max_surface_points = 1200;
   MatchOptions match;
 };
 
