@@ -11,7 +11,15 @@ add_library(lvio_lidar_features STATIC
 target_include_directories(lvio_lidar_features PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # PCL's headers are the library's own business (SYSTEM: their warnings are not ours under -Werror).
 target_include_directories(lvio_lidar_features SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
-target_compile_definitions(lvio_lidar_features PRIVATE ${PCL_DEFINITIONS})
+# PCL_NO_PRECOMPILE: the VoxelGrid and SAC templates are compiled here rather than taken from libpcl, so a point
+# cloud's storage is allocated and freed by the same code. Otherwise ASan builds break: Eigen's aligned_allocator
+# switches to its handmade alignment under __SANITIZE_ADDRESS__, libpcl (not instrumented) allocates with plain
+# malloc, and freeing libpcl's buffer here is a heap-buffer-overflow.
+target_compile_definitions(lvio_lidar_features PRIVATE ${PCL_DEFINITIONS} PCL_NO_PRECOMPILE)
+# GCC 12 at -O3 flags Eigen's 3×3 eigensolver inside PCL's plane refit as maybe-uninitialized (the covariance is
+# filled before use); a known false positive of inlined Eigen code, which SYSTEM does not silence.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/ground_segmentation.cpp PROPERTIES
+                            COMPILE_OPTIONS -Wno-maybe-uninitialized)
 target_link_libraries(lvio_lidar_features PUBLIC lvio::core PRIVATE ${PCL_LIBRARIES})
 # Linked into the plugin MODULE: position independent, and nothing exported from it.
 set_target_properties(lvio_lidar_features PROPERTIES CXX_VISIBILITY_PRESET hidden POSITION_INDEPENDENT_CODE ON)

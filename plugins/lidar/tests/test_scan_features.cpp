@@ -120,10 +120,24 @@ TEST_P(TiltedLidar, StillFindsTheGround) {
        Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
           .toRotationMatrix();
   const Scene scene;
-  const ScanFeatures f = features_of(scene, pose({0.3, 0, 0.1}, R));
+  const ScanModel model;
+  const Eigen::Isometry3d T_body_sensor = pose({0.3, 0, 0.1}, R);
+  const PointCloud cloud = test::render(scene, model, test::fixed(T_body_sensor));
+  const ScanFeatures f = extract_features(cloud, T_body_sensor, 0.0, nullptr, model, {});
   expect_level_ground(f, scene.ground_z);
   EXPECT_GT(f.ground.size(), 50u);
   EXPECT_FALSE(f.surface.empty());
+  // Most road returns must be candidates, not only those where the tilt happens to lie across the beam: taken in
+  // the sensor frame, the road's slope along a column is atan(tan 25° · |cos φ|) at azimuth φ from the tilt, under
+  // 10° only within ±22° of the tilt axis: a sensor-frame slope keeps a third of the road here (19k of 56k).
+  std::size_t road = 0;
+  for (const LidarPoint& p : cloud.points) {
+    const Eigen::Vector3d b = T_body_sensor * Eigen::Vector3d(p.x, p.y, p.z);
+    const double r = Eigen::Vector3d(p.x, p.y, p.z).norm();
+    road += std::abs(b.z() - scene.ground_z) < 1e-3 && r >= model.min_range && r <= model.max_range &&
+            p.ring < FeatureOptions{}.ground_rows;
+  }
+  EXPECT_GT(f.ground_candidates, road * 9 / 10) << road << " returns on the road";
 }
 
 INSTANTIATE_TEST_SUITE_P(PitchAndRoll, TiltedLidar,
