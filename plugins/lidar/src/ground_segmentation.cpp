@@ -59,8 +59,8 @@ GroundFit segment_ground(const RangeImage& image, double sensor_z, const Feature
     if (candidate[c]) cells_of.push_back(static_cast<std::int32_t>(c));
   fit.candidates = cells_of.size();
   if (fit.candidates < kMinCandidates) {
-    fit.failure = "no ground: " + std::to_string(fit.candidates) +
-                  " candidate returns (slope <= " + std::to_string(options.ground_slope_deg) + " deg, below the lidar)";
+    fit.failure =
+        "no ground: " + std::to_string(fit.candidates) + " returns in level pairs below the lidar (a plane needs 3)";
     return fit;
   }
   // RANSAC scores every hypothesis on every point: on a whole HDL-64 scan (~60k candidates) that is ~20 ms. An
