@@ -45,10 +45,20 @@ add_test(NAME sim_pipeline
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sim_pipeline)
 set_tests_properties(sim_pipeline PROPERTIES TIMEOUT 600)
 
-# Visual-inertial odometry end to end (issue 4): configs/*.yaml on simulated and real data, scored by fusion_eval.
-foreach(case sim_k00 sim_faults kitti_raw_0013 kitti_odometry_0013 euroc)
-  add_test(NAME vio_${case}
+# Odometry end to end (issues 4 and 5): configs/*.yaml on simulated and real data, scored by fusion_eval.
+foreach(case sim_k00 sim_faults kitti_raw_0013 kitti_odometry_0013 euroc lidar_sim_k00 lidar_sim_faults
+        lidar_kitti_raw_0013)
+  set(name vio_${case})
+  if(case MATCHES "^lidar_")
+    set(name ${case})
+  endif()
+  add_test(NAME ${name}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/vio_run.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/vio ${case})
-  set_tests_properties(vio_${case} PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
+  set_tests_properties(${name} PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
 endforeach()
+# The lidar runs are compared with the stereo+IMU runs of the same data.
+set_tests_properties(vio_sim_k00 PROPERTIES FIXTURES_SETUP k00_stereo_imu)
+set_tests_properties(vio_kitti_raw_0013 PROPERTIES FIXTURES_SETUP drive0013_stereo_imu)
+set_tests_properties(lidar_sim_k00 PROPERTIES FIXTURES_REQUIRED k00_stereo_imu)
+set_tests_properties(lidar_kitti_raw_0013 PROPERTIES FIXTURES_REQUIRED drive0013_stereo_imu)

@@ -5,7 +5,8 @@
                      --check 'ate_rmse_m<=0.5' --check 'endpoint_drift_pct<=1' ...
 
 Figures: ate_rmse_m (se3-aligned), endpoint_drift_pct (final position error relative to the first pose, over the
-ground-truth path length), kitti_t_pct and kitti_r_deg_per_m (devkit, 100..800 m), rpe_rot_deg, frames, realtime,
+ground-truth path length), kitti_t_pct and kitti_r_deg_per_m (devkit, 100..800 m), rpe_rot_deg, frames, realtime, baseline_ate_rmse_m and
+baseline_kitti_t_pct (--baseline: another run scored the same way; a bound may name a figure),
 and any module counter as counter:MODULE.NAME (0 when the module never counted it). All are printed on one line
 so the test log keeps them.
 """
@@ -81,6 +82,7 @@ def main():
     ap.add_argument("--set", action="append", default=[], help="fusion_host --set override")
     ap.add_argument("--check", action="append", default=[], help="FIGURE OP BOUND, e.g. ate_rmse_m<=0.5")
     ap.add_argument("--kitti", action="store_true", help="also the KITTI devkit metric")
+    ap.add_argument("--baseline", help="another run's output folder, scored the same way: figures baseline_*")
     ap.add_argument("--gt-at-estimate", action="store_true",
                     help="interpolate the ground truth at the estimate's stamps (frames of another sensor)")
     a = ap.parse_args()
@@ -111,6 +113,13 @@ def main():
         "realtime": summary["realtime_factor"],
         "path_m": ev["path_length_m"]["ground_truth"],
     }
+    if a.baseline:
+        base = json.loads(subprocess.run([f"{a.bin}/fusion_eval", a.gt or f"{a.baseline}/ground_truth.tum",
+                                          f"{a.baseline}/trajectory.tum", "--json"] + (["--kitti"] if a.kitti else []),
+                                         check=True, capture_output=True, text=True).stdout)
+        fig["baseline_ate_rmse_m"] = base["ape"]["translation_m"]["rmse"]
+        if a.kitti:
+            fig["baseline_kitti_t_pct"] = base["kitti"]["translation_error_pct"]
     if a.kitti:
         if not ev["kitti"]["available"]:
             sys.exit("FAIL: the trajectory is too short for the KITTI devkit metric")
@@ -126,10 +135,11 @@ def main():
     failed = []
     checks = []
     for c in a.check:
-        m = re.fullmatch(r"\s*([\w:.]+)\s*(<=|>=|==|<|>)\s*([-+0-9.eE]+)\s*", c)
+        m = re.fullmatch(r"\s*([\w:.]+)\s*(<=|>=|==|<|>)\s*([-+0-9.eE]+|[A-Za-z_][\w:.]*)\s*", c)
         if not m:
-            sys.exit(f"bad --check '{c}': expected FIGURE OP NUMBER")
-        name, op, bound = m.group(1), m.group(2), float(m.group(3))
+            sys.exit(f"bad --check '{c}': expected FIGURE OP NUMBER or FIGURE OP FIGURE")
+        name, op = m.group(1), m.group(2)
+        bound = value(m.group(3)) if re.match(r"[A-Za-z_]", m.group(3)) else float(m.group(3))
         v = value(name)
         checks.append((name, v, op, bound))
         if not OPS[op](v, bound):

@@ -1,12 +1,15 @@
 #!/usr/bin/env bash
-# End-to-end VIO checks (issue 4), one CTest test per dataset. Exits 77 (CTest: skipped) with the reason when the
+# End-to-end odometry checks (issues 4 and 5), one CTest test per dataset and sensor set. Exits 77 (CTest: skipped) with the reason when the
 # recorded excerpts are absent, as in a user's clone.
 #
 #   vio_run.sh BIN SRC WORK CASE
 #
 # CASE: sim_k00 (1000 frames of the simulator's KITTI 00 drive, stereo and stereo+IMU, KITTI devkit metric),
 # sim_faults (2 s IMU dropout, 1 s camera blackout, determinism), kitti_raw_0013 (real drive_0013, stereo and
-# stereo+IMU), kitti_odometry_0013 (drive_0013 laid out as an odometry sequence), euroc (real EuRoC V1_01 start).
+# stereo+IMU), kitti_odometry_0013 (drive_0013 laid out as an odometry sequence), euroc (real EuRoC V1_01 start);
+# lidar_sim_k00 (lidar+IMU, and stereo+lidar+IMU against vio_sim_k00's stereo+IMU run), lidar_sim_faults (a lidar-
+# degenerate corridor, a blind camera), lidar_kitti_raw_0013 (real drive_0013: lidar+IMU, stereo+lidar+IMU against
+# vio_kitti_raw_0013's stereo+IMU, lidar alone as an odometry sequence).
 set -euo pipefail
 bin="$1" src="$2" work="$3" case="$4"
 data="${LVIO_DATA_DIR:-$src/../shared/data}"
@@ -83,6 +86,48 @@ case "$case" in
     "${score[@]}" --config "$src/configs/euroc_stereo_imu.yaml" --dataset "$data/euroc_v101" --out "$work/euroc_v101" \
       --set plugins.stereo.keyframe_interval=0.09 --set sources.euroc.max_frames=20 \
       --check 'ate_rmse_m<=0.01' --check 'counter:imu.initialized==1' --check 'frames==20'
+    ;;
+  lidar_sim_k00)
+    need "$data/kitti_odometry/poses/00.txt"
+    sim k00 --frames 1000
+    "${score[@]}" --config "$src/configs/sim_lidar_imu.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
+      --out "$work/k00_lidar_imu" --kitti --check 'kitti_t_pct<=1.0' --check 'counter:imu.initialized>=1'
+    # The stereo+IMU run is vio_sim_k00's (a CTest fixture), on the same sequence.
+    "${score[@]}" --config "$src/configs/sim_stereo_lidar_imu.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
+      --out "$work/k00_stereo_lidar_imu" --kitti --baseline "$work/k00_stereo_imu" \
+      --check 'kitti_t_pct<=0.8' --check 'kitti_t_pct<baseline_kitti_t_pct' --check 'counter:imu.initialized>=1'
+    ;;
+  lidar_sim_faults)
+    # 10 s of featureless corridor from 10 s: the lidar must say it is degenerate and the estimate must not run
+    # off along the corridor. Then a camera blind for 3 s: the lidar makes the keyframes meanwhile.
+    need "$data/kitti_odometry/poses/00.txt"
+    sim corridor --frames 300 --lidar-degenerate 10:20
+    "${score[@]}" --config "$src/configs/sim_lidar_imu.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
+      --out "$work/corridor_lidar_imu" --check 'ate_rmse_m<=1.0' --check 'counter:lidar.degenerate_scans>=5' \
+      --check 'frames==300'
+    "${score[@]}" --config "$src/configs/sim_lidar.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
+      --out "$work/corridor_lidar" --check 'ate_rmse_m<=2.0' --check 'counter:lidar.degenerate_scans>=5' \
+      --check 'frames==300'
+    sim blind --frames 300 --drop camera:10:13
+    "${score[@]}" --config "$src/configs/sim_stereo_lidar_imu.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
+      --out "$work/blind_stereo_lidar_imu" --check 'ate_rmse_m<=0.5' --check 'counter:lidar.keyframes_made>=2'
+    ;;
+  lidar_kitti_raw_0013)
+    # Real KITTI raw drive_0013 (about 68 m, OXTS RTK ground truth). The lidar-driven runs write a pose per scan,
+    # a few ms off the camera-stamped ground truth, which is interpolated at their stamps.
+    drive="$data/kitti_raw/2011_09_26/2011_09_26_drive_0013_sync"
+    need "$drive/velodyne_points"
+    "${score[@]}" --config "$src/configs/kitti_raw_lidar_imu.yaml" --dataset "$drive" --out "$work/0013_lidar_imu" \
+      --gt-at-estimate --check 'ate_rmse_m<=0.3' --check 'counter:imu.initialized>=1' --check 'frames==60'
+    # The stereo+IMU run is vio_kitti_raw_0013's (a CTest fixture), on the same data.
+    "${score[@]}" --config "$src/configs/kitti_raw_stereo_lidar_imu.yaml" --dataset "$drive" \
+      --out "$work/0013_stereo_lidar_imu" --baseline "$work/0013_stereo_imu" \
+      --check 'ate_rmse_m<=0.25' --check 'ate_rmse_m<baseline_ate_rmse_m' --check 'counter:imu.initialized>=1' \
+      --check 'frames==60'
+    rm -rf "$work/odometry_0013_lidar"
+    /usr/bin/python3 "$src/tests/integration/kitti_odometry_from_raw.py" "$drive" "$work/odometry_0013_lidar"
+    "${score[@]}" --config "$src/configs/kitti_odometry_lidar.yaml" --dataset "$work/odometry_0013_lidar" \
+      --out "$work/odometry_0013_lidar_run" --check 'ate_rmse_m<=0.3' --check 'frames==60'
     ;;
   *)
     echo "unknown case '$case'"; exit 2 ;;

@@ -27,7 +27,7 @@ struct MatchOptions {
   double max_neighbour_distance = 1.5;  // m: the 3 nearest map points must all be this close
   double min_corner_sine = 0.2;         // the 3 points' triangle must not be a sliver (sine of its smallest angle)
   int check_neighbours = 2;             // further nearest points that must lie on the plane, so it is a surface
-  double max_plane_deviation = 0.05;    // m: how far those may be from the plane through the 3
+  double max_plane_deviation = 0.2;     // m: how far those may be from the plane through the 3
 };
 
 class WorldMap;

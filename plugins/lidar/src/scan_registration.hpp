@@ -18,8 +18,8 @@ struct RegistrationOptions {
   double rotation_lever = 10.0;     // m: a rotation counts as the displacement it causes at this range
   double degeneracy_threshold = 0.001;  // information per match below which a direction is degenerate
   Eigen::Vector3d world_up = Eigen::Vector3d::UnitZ();  // unit; the two steps' axes are about it
-  std::size_t max_ground_points = 400;   // scan points registered, spread evenly over the features
-  std::size_t max_surface_points = 1200;
+  std::size_t max_ground_points = 250;   // scan points registered, spread evenly over the features
+  std::size_t max_surface_points = 750;
   MatchOptions match;
 };
 

@@ -124,10 +124,12 @@ TEST(Registration, ConsecutiveRealScansFollowTheGroundTruth) {
   mean_error /= pairs;
   std::printf("consecutive scans vs ground truth: worst %.3f m, %.3f deg; mean error (%.3f, %.3f, %.3f) m\n", worst_t,
               worst_r, mean_error.x(), mean_error.y(), mean_error.z());
-  // About 1.15 m per scan. The errors are systematic: 2-6 cm short and 1-7 cm to the left (a 2 deg heading
-  // offset, as the stereo camera shows against the same OXTS on this drive: see docs/benchmarks.md).
-  EXPECT_LT(worst_t, 0.12);
-  EXPECT_LT(worst_r, 0.75);
+  // About 1.15 m per scan. Most of the error is one systematic part, 3-4 cm to the left per scan: a 2 deg heading
+  // offset between the lidar's motion and the OXTS one, which the stereo camera shows on this drive too (see
+  // docs/benchmarks.md). Measured: worst 0.081 m and 0.58 deg, mean error (-0.006, 0.036, -0.020) m.
+  EXPECT_LT(worst_t, 0.10);
+  EXPECT_LT(worst_r, 0.70);
+  EXPECT_LT(std::abs(mean_error.x()), 0.02) << "the motion along the drive is not biased";
 }
 
 // Two long walls and a floor: nothing tells where along the corridor the scan is.
