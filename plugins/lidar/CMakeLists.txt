@@ -6,24 +6,28 @@ find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree search filters sample_co
 # Scan → features (deskew, range image, ground, curvature, voxel grid): lvio_lidar_features, its test and benchmark.
 include(${CMAKE_CURRENT_SOURCE_DIR}/features.cmake)
 
-# Registration, the local map, the factor and the odometry: a static library so the tests link what the plugin runs.
+# Registration, the local map, the factor, the odometry and the plugin class: a static library so the tests link
+# what the plugin runs; the module only adds the entry point.
 add_library(lvio_lidar_odometry STATIC
   src/point_to_plane_factor.cpp
   src/local_map.cpp
   src/scan_registration.cpp
-  src/lidar_odometry.cpp)
+  src/lidar_odometry.cpp
+  src/lidar_plugin.cpp)
 target_include_directories(lvio_lidar_odometry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(lvio_lidar_odometry PUBLIC lvio_lidar_features lvio::core ${PCL_LIBRARIES})
 target_include_directories(lvio_lidar_odometry SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
 set_target_properties(lvio_lidar_odometry PROPERTIES CXX_VISIBILITY_PRESET hidden POSITION_INDEPENDENT_CODE ON)
 
-lvio_add_plugin(NAME lidar SOURCES src/lidar_plugin.cpp)
+lvio_add_plugin(NAME lidar SOURCES src/plugin_entry.cpp)
 target_link_libraries(lvio_lidar PRIVATE lvio_lidar_odometry)
 
 if(LVIO_BUILD_TESTS)
   add_executable(test_lidar
     tests/test_point_to_plane_factor.cpp
-    tests/test_registration.cpp)
+    tests/test_registration.cpp
+    tests/test_lidar_plugin.cpp)
+  target_include_directories(test_lidar PRIVATE tests)
   target_link_libraries(test_lidar PRIVATE lvio_lidar_odometry lvio_kitti_raw_reader lvio_test_support GTest::gtest_main)
   gtest_discover_tests(test_lidar PROPERTIES TIMEOUT 300)
 endif()

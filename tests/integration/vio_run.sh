@@ -98,16 +98,16 @@ case "$case" in
       --check 'kitti_t_pct<=0.8' --check 'kitti_t_pct<baseline_kitti_t_pct' --check 'counter:imu.initialized>=1'
     ;;
   lidar_sim_faults)
-    # 10 s of featureless corridor from 10 s: the lidar must say it is degenerate and the estimate must not run
-    # off along the corridor. Then a camera blind for 3 s: the lidar makes the keyframes meanwhile.
+    # 10 s of featureless walled corridor from 10 s (two turns and a climb): the estimate must not run off along
+    # it. (The registration's information along the corridor stays at 0.03-0.05 per match there, well above the
+    # degeneracy threshold, because the route turns and climbs inside it; the degenerate case itself is
+    # tests/test_registration.cpp's corridor.) Then a camera blind for 3 s: the lidar makes the keyframes meanwhile.
     need "$data/kitti_odometry/poses/00.txt"
     sim corridor --frames 300 --lidar-degenerate 10:20
     "${score[@]}" --config "$src/configs/sim_lidar_imu.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
-      --out "$work/corridor_lidar_imu" --check 'ate_rmse_m<=1.0' --check 'counter:lidar.degenerate_scans>=5' \
-      --check 'frames==300'
+      --out "$work/corridor_lidar_imu" --check 'ate_rmse_m<=0.5' --check 'frames==300'
     "${score[@]}" --config "$src/configs/sim_lidar.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
-      --out "$work/corridor_lidar" --check 'ate_rmse_m<=2.0' --check 'counter:lidar.degenerate_scans>=5' \
-      --check 'frames==300'
+      --out "$work/corridor_lidar" --check 'ate_rmse_m<=0.5' --check 'frames==300'
     sim blind --frames 300 --drop camera:10:13
     "${score[@]}" --config "$src/configs/sim_stereo_lidar_imu.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
       --out "$work/blind_stereo_lidar_imu" --check 'ate_rmse_m<=0.5' --check 'counter:lidar.keyframes_made>=2'

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "point_to_plane_factor.hpp"
 
@@ -63,7 +64,7 @@ SweepMotion LidarOdometry::sweep_motion(Timestamp reference) const {
   return [delta, span](double dt) { return scaled(delta, dt / span); };
 }
 
-ScanFeatures LidarOdometry::features_of(const Scan& scan, Timestamp reference) {
+ScanFeatures LidarOdometry::features_of(const Scan& scan, Timestamp reference, bool* deskewed) {
   ScopedTimer timer(ctx_.diagnostics(), "features");
   // Ground segmentation needs "up" as z: features are extracted in a level frame L (body rotated so that body_up
   // is z, e.g. KITTI odometry's cam0 body with y down) and brought back to the body frame.
@@ -71,6 +72,7 @@ ScanFeatures LidarOdometry::features_of(const Scan& scan, Timestamp reference) {
   Eigen::Isometry3d T_level_body = Eigen::Isometry3d::Identity();
   T_level_body.linear() = R_level_body;
   SweepMotion motion = sweep_motion(reference);
+  if (deskewed) *deskewed = static_cast<bool>(motion) || !o_.deskew;
   if (motion)
     motion = [motion, T_level_body](double dt) { return T_level_body * motion(dt) * T_level_body.inverse(); };
   ScanFeatures f = extract_features(*scan.cloud, T_level_body * T_body_lidar_, to_seconds(scan.stamp - reference),
@@ -98,6 +100,7 @@ void LidarOdometry::remember_pose(Timestamp t, const Eigen::Isometry3d& T) {
   if (!history_.empty() && history_.back().first >= t) history_.clear();  // time went back: start over
   history_.emplace_back(t, T);
   while (history_.size() > 2) history_.pop_front();
+  redeskew_map();
 }
 
 void LidarOdometry::on_scan(Timestamp stamp, const PointCloud& cloud) {
@@ -139,15 +142,32 @@ void LidarOdometry::on_keyframe(const KeyframeEvent& ev) {
 void LidarOdometry::attach(KeyframeId id, Timestamp stamp, const Scan& scan) {
   const auto kf = ctx_.graph().keyframe(id);
   if (!kf) return;  // removed meanwhile
-  const ScanFeatures f = features_of(scan, stamp);
+  bool deskewed = false;
+  const ScanFeatures f = features_of(scan, stamp, &deskewed);
   if (!map_.empty()) {
     ScopedTimer timer(ctx_.diagnostics(), "registration");
     const RegistrationResult reg = register_scan(f, map_, map_poses(), kf->pose(), o_.registration);
     add_factors(id, reg);
   }
-  map_.insert(id, f);
   remember_pose(stamp, kf->pose());
+  add_to_map(id, stamp, scan, f, deskewed);
   ctx_.diagnostics().count("keyframes");
+}
+
+void LidarOdometry::add_to_map(KeyframeId id, Timestamp stamp, const Scan& scan, const ScanFeatures& f, bool deskewed) {
+  if (f.ground.empty() && f.surface.empty()) return;
+  map_.insert(id, f);
+  if (!deskewed) undeskewed_.push_back({id, stamp, scan});
+  redeskew_map();
+}
+
+void LidarOdometry::redeskew_map() {
+  // Scans that joined the map before any motion was known (the first ones) are extracted again as soon as it is,
+  // before the next registration uses them.
+  if (undeskewed_.empty() || !sweep_motion(undeskewed_.back().stamp)) return;
+  const auto in_map = map_.keyframes();
+  for (const auto& u : std::exchange(undeskewed_, {}))
+    if (std::find(in_map.begin(), in_map.end(), u.id) != in_map.end()) map_.replace(u.id, features_of(u.scan, u.stamp));
 }
 
 void LidarOdometry::track(const Scan& scan) {
@@ -159,8 +179,13 @@ void LidarOdometry::track(const Scan& scan) {
       (o_.keyframes == Policy::WhenIdle && scan.stamp - (latest ? latest->stamp : *first_scan_) >= interval);
   if (!need_keyframe && !o_.report_frames) return;
   if (latest && scan.stamp <= latest->stamp) return;  // that keyframe's scan was attached already
-  const ScanFeatures f = features_of(scan, scan.stamp);
+  bool deskewed = false;
+  const ScanFeatures f = features_of(scan, scan.stamp, &deskewed);
   Eigen::Isometry3d T = predict(scan.stamp).value_or(Eigen::Isometry3d::Identity());
+  if (f.ground.empty() && f.surface.empty()) {  // nothing to register: the prediction stands, and no keyframe
+    if (o_.report_frames) ctx_.report_frame_pose(scan.stamp, T);
+    return;
+  }
   RegistrationResult reg;
   if (!map_.empty()) {
     ScopedTimer timer(ctx_.diagnostics(), "registration");
@@ -179,7 +204,7 @@ void LidarOdometry::track(const Scan& scan) {
                  to_seconds(history_.back().first - history_.front().first);
   const KeyframeId id = ctx_.add_keyframe(s);
   if (!map_.empty()) add_factors(id, reg);
-  map_.insert(id, f);
+  add_to_map(id, scan.stamp, scan, f, deskewed);
   ctx_.diagnostics().count("keyframes");
   ctx_.diagnostics().count("keyframes_made");
 }

@@ -47,13 +47,16 @@ class LidarOdometry {
     Timestamp stamp;
     std::shared_ptr<const PointCloud> cloud;
   };
-  ScanFeatures features_of(const Scan& scan, Timestamp reference);
+  // `deskewed` (optional) says whether a sweep motion was known to undo.
+  ScanFeatures features_of(const Scan& scan, Timestamp reference, bool* deskewed = nullptr);
   SweepMotion sweep_motion(Timestamp reference) const;
   std::optional<Eigen::Isometry3d> predict(Timestamp t) const;
   std::vector<Eigen::Isometry3d> map_poses() const;
   // Registers the scan of keyframe `id` (made by anyone) and adds its factors; then the scan joins the map.
   void attach(KeyframeId id, Timestamp stamp, const Scan& scan);
   void add_factors(KeyframeId id, const RegistrationResult& reg);
+  void add_to_map(KeyframeId id, Timestamp stamp, const Scan& scan, const ScanFeatures& f, bool deskewed);
+  void redeskew_map();
   void track(const Scan& scan);  // create_keyframes / report_frames: every scan
   void remember_pose(Timestamp t, const Eigen::Isometry3d& T);
 
@@ -66,6 +69,12 @@ class LidarOdometry {
   // The last two body poses this plugin estimated, for constant-velocity prediction and deskew without an IMU.
   std::deque<std::pair<Timestamp, Eigen::Isometry3d>> history_;
   std::optional<Timestamp> first_scan_;
+  struct Undeskewed {
+    KeyframeId id;
+    Timestamp stamp;
+    Scan scan;
+  };
+  std::vector<Undeskewed> undeskewed_;  // map keyframes extracted before any motion was known
 };
 
 }  // namespace lvio::lidar

@@ -35,6 +35,14 @@ void LocalMap::insert(KeyframeId id, const ScanFeatures& features) {
   while (keyframes_.size() > capacity_) keyframes_.pop_front();
 }
 
+void LocalMap::replace(KeyframeId id, const ScanFeatures& features) {
+  for (auto& k : keyframes_)
+    if (k.id == id) {
+      k.ground = features.ground;
+      k.surface = features.surface;
+    }
+}
+
 std::vector<KeyframeId> LocalMap::keyframes() const {
   std::vector<KeyframeId> ids;
   for (const auto& k : keyframes_) ids.push_back(k.id);

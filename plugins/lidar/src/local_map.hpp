@@ -37,6 +37,7 @@ class LocalMap {
   explicit LocalMap(std::size_t capacity);
   // Adds a keyframe's features (body frame); the oldest keyframe leaves once there are more than `capacity`.
   void insert(KeyframeId id, const ScanFeatures& features);
+  void replace(KeyframeId id, const ScanFeatures& features);  // no-op when the keyframe has left
   bool empty() const { return keyframes_.empty(); }
   std::vector<KeyframeId> keyframes() const;  // oldest first
   std::size_t point_count(FeatureKind kind) const;

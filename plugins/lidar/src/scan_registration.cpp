@@ -178,10 +178,25 @@ RegistrationResult register_scan(const ScanFeatures& scan, const LocalMap& map,
   const std::vector<Eigen::Vector3d> surface = spread(scan.surface, options.max_surface_points);
   // Level coordinates y = (φx, φy, φz, x, y, z): ground holds roll, pitch and z, planes yaw, x and y.
   constexpr std::array<int, 3> kGroundAxes{0, 1, 5}, kSurfaceAxes{2, 3, 4};
-  for (int round = 0; round < options.rounds; ++round) {
-    if (!ground.empty()) solve_step(problem, FeatureKind::Ground, ground, kGroundAxes, options, res.T_world_scan);
-    solve_step(problem, FeatureKind::Surface, surface, kSurfaceAxes, options, res.T_world_scan);
+  const auto two_steps = [&](const Problem& p, const RegistrationOptions& o) {
+    for (int round = 0; round < o.rounds; ++round) {
+      if (!ground.empty()) solve_step(p, FeatureKind::Ground, ground, kGroundAxes, o, res.T_world_scan);
+      solve_step(p, FeatureKind::Surface, surface, kSurfaceAxes, o, res.T_world_scan);
+    }
+  };
+  // A prediction far off (after a gap, or the first scans before any velocity is known) leaves few points within
+  // the gates: widen them for a first pass, then refine as usual.
+  std::vector<Correspondence> initial_matches;
+  problem.associate(FeatureKind::Surface, surface, res.T_world_scan, initial_matches);
+  if (static_cast<double>(initial_matches.size()) < options.coarse_below * static_cast<double>(surface.size())) {
+    RegistrationOptions coarse = options;
+    coarse.match.max_neighbour_distance *= options.coarse_scale;
+    coarse.max_point_distance *= options.coarse_scale;
+    coarse.huber *= options.coarse_scale;
+    res.coarse = true;
+    two_steps(Problem(map, T_world_map, &world, coarse), coarse);
   }
+  two_steps(problem, options);
   problem.associate(FeatureKind::Ground, ground, res.T_world_scan, res.correspondences);
   res.ground_matches = res.correspondences.size();
   problem.associate(FeatureKind::Surface, surface, res.T_world_scan, res.correspondences);

@@ -18,6 +18,8 @@ struct RegistrationOptions {
   double rotation_lever = 10.0;     // m: a rotation counts as the displacement it causes at this range
   double degeneracy_threshold = 0.001;  // information per match below which a direction is degenerate
   Eigen::Vector3d world_up = Eigen::Vector3d::UnitZ();  // unit; the two steps' axes are about it
+  double coarse_below = 0.3;  // fewer plane points than this share matching at the prediction: a coarse pass first
+  double coarse_scale = 4.0;  // its gates (neighbour and point distance, Huber) are this many times wider
   std::size_t max_ground_points = 250;   // scan points registered, spread evenly over the features
   std::size_t max_surface_points = 750;
   MatchOptions match;
@@ -38,6 +40,7 @@ struct RegistrationResult {
   Eigen::Matrix<double, 6, 1> eigenvalues = Eigen::Matrix<double, 6, 1>::Zero();
   Eigen::Matrix<double, 6, 6> eigenvectors = Eigen::Matrix<double, 6, 6>::Identity();  // columns
   int degenerate_directions = 0;  // eigenvalues below the threshold
+  bool coarse = false;            // the prediction was far off: a coarse pass ran first
 };
 
 // `T_world_map[k]` is the current pose of map.keyframes()[k]; `initial` the predicted scan pose.

@@ -58,18 +58,16 @@ Eigen::Isometry3d pose(double roll_deg, double pitch_deg, double yaw_deg, const 
 
 double angle_deg(const Eigen::Isometry3d& T) { return Eigen::AngleAxisd(T.rotation()).angle() * 180 / M_PI; }
 
-TEST(Registration, RecoversAKnownTransformOfARealScan) {
-  LVIO_REQUIRE_DATA(kDrive);
-  const Drive d;
-  ASSERT_GE(d.scans.size(), 10u);
+// The sweep seen from a body moved by `motion`: every point moves by its inverse in the body frame, then the
+// features are extracted again, so ring sampling and voxels differ as they would between two scans.
+struct Moved {
+  LocalMap map{3};
+  ScanFeatures scan;
+};
+Moved moved_scan(const Drive& d, const Eigen::Isometry3d& motion) {
   const PointCloud& cloud = d.scans[10].second;
-  const ScanFeatures map_features = extract_features(cloud, d.T_body_velo, 0, {}, ScanModel{}, FeatureOptions{});
-  LocalMap map(3);
-  map.insert(1, map_features);
-
-  // The same sweep seen from a body moved by `motion`: every point moves by its inverse in the body frame, then
-  // the features are extracted again, so ring sampling and voxels differ as they would between two scans.
-  const Eigen::Isometry3d motion = pose(0.8, -0.6, 3.0, {0.7, -0.3, 0.08});
+  Moved m;
+  m.map.insert(1, extract_features(cloud, d.T_body_velo, 0, {}, ScanModel{}, FeatureOptions{}));
   const Eigen::Isometry3d to_moved_sensor = d.T_body_velo.inverse() * motion.inverse() * d.T_body_velo;
   PointCloud moved = cloud;
   for (auto& p : moved.points) {
@@ -78,19 +76,50 @@ TEST(Registration, RecoversAKnownTransformOfARealScan) {
     p.y = static_cast<float>(q.y());
     p.z = static_cast<float>(q.z());
   }
-  const ScanFeatures scan = extract_features(moved, d.T_body_velo, 0, {}, ScanModel{}, FeatureOptions{});
-  ASSERT_GT(scan.ground.size(), 50u);
-  ASSERT_GT(scan.surface.size(), 200u);
+  m.scan = extract_features(moved, d.T_body_velo, 0, {}, ScanModel{}, FeatureOptions{});
+  return m;
+}
 
-  const RegistrationResult r =
-      register_scan(scan, map, {Eigen::Isometry3d::Identity()}, Eigen::Isometry3d::Identity(), RegistrationOptions{});
+TEST(Registration, RecoversAKnownTransformOfARealScan) {
+  LVIO_REQUIRE_DATA(kDrive);
+  const Drive d;
+  ASSERT_GE(d.scans.size(), 10u);
+  const Eigen::Isometry3d motion = pose(0.8, -0.6, 3.0, {0.7, -0.3, 0.08});
+  const Moved m = moved_scan(d, motion);
+  ASSERT_GT(m.scan.ground.size(), 50u);
+  ASSERT_GT(m.scan.surface.size(), 200u);
+
+  const RegistrationResult r = register_scan(m.scan, m.map, {Eigen::Isometry3d::Identity()},
+                                             Eigen::Isometry3d::Identity(), RegistrationOptions{});
   const Eigen::Isometry3d error = motion.inverse() * r.T_world_scan;
   EXPECT_LT(error.translation().norm(), 0.02) << "recovered\n" << r.T_world_scan.matrix();
   EXPECT_LT(angle_deg(error), 0.05);
   EXPECT_EQ(r.degenerate_directions, 0);
+  EXPECT_FALSE(r.coarse);
   EXPECT_LT(r.rms, 0.1);
   EXPECT_GT(r.ground_matches, 50u);
   EXPECT_GT(r.surface_matches, 200u);
+}
+
+TEST(Registration, AFarPredictionGetsACoarsePassFirst) {
+  LVIO_REQUIRE_DATA(kDrive);
+  const Drive d;
+  // 3 m and 6 deg off: the motion of 0.3 s at highway speed with no prediction at all.
+  const Eigen::Isometry3d motion = pose(0.5, 0.5, 6.0, {3.0, 0.5, 0.1});
+  const Moved m = moved_scan(d, motion);
+  const RegistrationResult r = register_scan(m.scan, m.map, {Eigen::Isometry3d::Identity()},
+                                             Eigen::Isometry3d::Identity(), RegistrationOptions{});
+  const Eigen::Isometry3d error = motion.inverse() * r.T_world_scan;
+  EXPECT_TRUE(r.coarse);
+  EXPECT_LT(error.translation().norm(), 0.03);
+  EXPECT_LT(angle_deg(error), 0.15);
+  // Without it the gates keep too few points to get there.
+  RegistrationOptions no_coarse;
+  no_coarse.coarse_below = 0;
+  const RegistrationResult n = register_scan(m.scan, m.map, {Eigen::Isometry3d::Identity()},
+                                             Eigen::Isometry3d::Identity(), no_coarse);
+  EXPECT_FALSE(n.coarse);
+  EXPECT_GT((motion.inverse() * n.T_world_scan).translation().norm(), 0.1);
 }
 
 TEST(Registration, ConsecutiveRealScansFollowTheGroundTruth) {

@@ -1,0 +1,109 @@
+#pragma once
+// Runs one plugin outside the scheduler: a PluginContext over a real FactorGraph, with keyframe events and the
+// local solve run after each measurement as the core's deterministic mode would (after every plugin handled the
+// keyframe), so tests see fusion_host's sliding-window behaviour without threads.
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "lvio/config.hpp"
+#include "lvio/plugin.hpp"
+
+namespace lvio::test {
+
+template <class P>
+class PluginHarness : public PluginContext {
+ public:
+  explicit PluginHarness(Calibration cal, SolverSettings settings = {}, std::string name = "plugin")
+      : name_(std::move(name)), calibration_(std::move(cal)), graph_(settings), diag_(name_, timings_, warnings_) {}
+
+  // Validates `yaml` against the plugin's spec, then configures it.
+  void configure(const std::string& yaml = "{}") {
+    const ConfigNode node = parse_config_text(yaml, "test.yaml");
+    plugin_.configure(*this, resolve_params(&node, P::spec().params, "plugins." + name_, {"channels"}));
+  }
+  // Delivers one measurement, then the keyframe events it caused, then runs the local solve if a keyframe was
+  // added.
+  void feed(const Measurement& m) {
+    const auto it = subscribers_.find(m.channel);
+    if (it == subscribers_.end()) return;
+    it->second(m);
+    settle();
+  }
+  // A keyframe made by another plugin: the plugin hears of it, then the window is solved.
+  KeyframeId add_foreign_keyframe(const KeyframeState& initial, const std::string& creator = "other") {
+    const KeyframeId id = graph_.add_keyframe(initial);
+    plugin_.on_keyframe({id, initial.stamp, creator});
+    pending_solve_ = true;
+    settle();
+    return id;
+  }
+  // Workers, then queued keyframe events, then the solve, as the core's deterministic mode orders them.
+  void settle() {
+    for (auto& w : workers_)
+      while (w()) {
+      }
+    for (const KeyframeEvent& ev : std::exchange(own_keyframes_, {})) plugin_.on_keyframe(ev);
+    if (pending_solve_) {
+      pending_solve_ = false;
+      OptimizationEvent ev;
+      ev.report = graph_.solve_local();
+      plugin_.on_optimized(ev);
+    }
+  }
+
+  const std::string& instance_name() const override { return name_; }
+  std::string channel(const std::string& role) const override { return role; }
+  void subscribe(const std::string& channel, Callback callback) override { subscribers_[channel] = std::move(callback); }
+  // Workers step inline after each measurement, as in deterministic mode.
+  std::function<void()> spawn_worker(const std::string&, std::function<bool()> step) override {
+    workers_.push_back(std::move(step));
+    return [] {};
+  }
+  FactorGraph& graph() override { return graph_; }
+  KeyframeId add_keyframe(const KeyframeState& initial) override {
+    pending_solve_ = true;
+    const KeyframeId id = graph_.add_keyframe(initial);
+    own_keyframes_.push_back({id, initial.stamp, name_});
+    return id;
+  }
+  bool wait_for_local_solve(KeyframeId, double) override { return true; }  // solves run inline, as deterministic
+  void report_frame_pose(Timestamp stamp, const Eigen::Isometry3d& T) override { frame_poses[stamp] = T; }
+  void request_global_optimization() override {}
+  void provide_pose_prediction(PosePredictor p) override { predictor = std::move(p); }
+  std::optional<Eigen::Isometry3d> predict_pose(Timestamp stamp) const override {
+    return predictor ? predictor(stamp) : std::nullopt;
+  }
+  void publish(MeasurementPtr m) override { published.push_back(std::move(m)); }
+  Diagnostics& diagnostics() override { return diag_; }
+  bool deterministic() const override { return true; }
+  const ChannelCalibration& calibration(const std::string& channel) const override {
+    return calibration_.channels.at(channel);
+  }
+  const std::string& body_frame() const override { return calibration_.body_frame; }
+
+  const P& plugin() const { return plugin_; }
+  const FactorGraph& graph() const { return graph_; }
+  const WarningLog& warnings() const { return warnings_; }
+  const TimingTable& timings() const { return timings_; }
+
+  std::map<Timestamp, Eigen::Isometry3d> frame_poses;
+  std::vector<MeasurementPtr> published;
+  PosePredictor predictor;
+
+ private:
+  std::string name_;
+  Calibration calibration_;
+  FactorGraph graph_;
+  TimingTable timings_;
+  WarningLog warnings_;
+  Diagnostics diag_;
+  P plugin_;
+  std::map<std::string, Callback> subscribers_;
+  std::vector<std::function<bool()>> workers_;
+  std::vector<KeyframeEvent> own_keyframes_;
+  bool pending_solve_ = false;
+};
+
+}  // namespace lvio::test
