@@ -20,8 +20,10 @@ add_executable(lvio_core_tests
   test_stream_monitor.cpp
   test_system.cpp
   test_trajectory_io.cpp
+  test_trajectory_recorder.cpp
   test_so3.cpp
   test_fusion_host.cpp)
+target_include_directories(lvio_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)  # core-internal classes
 target_link_libraries(lvio_core_tests PRIVATE lvio::core lvio::synthetic_messages GTest::gtest_main
                       nlohmann_json::nlohmann_json)
 target_compile_definitions(lvio_core_tests PRIVATE

@@ -6,8 +6,15 @@ void TrajectoryRecorder::report(const std::string& plugin, Timestamp stamp, cons
   const auto kf = graph_.latest_keyframe();
   std::lock_guard lock(mutex_);
   if (from_.empty()) from_ = plugin;
-  if (plugin != from_) return;
-  Frame f{stamp, 0, T_world_body, T_world_body};
+  const bool fill_in = plugin != from_;
+  if (fill_in) {
+    const bool main_silent = frames_.empty() || stamp - main_last_ > kFillInGap;
+    if (!main_silent || (!frames_.empty() && stamp <= frames_.back().stamp)) return;
+  } else {
+    main_last_ = stamp;
+    while (!frames_.empty() && frames_.back().fill_in && frames_.back().stamp >= stamp) frames_.pop_back();
+  }
+  Frame f{stamp, 0, T_world_body, T_world_body, fill_in};
   if (kf) {
     f.keyframe = kf->id;
     f.relative = kf->pose().inverse() * T_world_body;

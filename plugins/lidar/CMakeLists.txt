@@ -17,6 +17,8 @@ add_library(lvio_lidar_odometry STATIC
 target_include_directories(lvio_lidar_odometry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(lvio_lidar_odometry PUBLIC lvio_lidar_features lvio::core ${PCL_LIBRARIES})
 target_include_directories(lvio_lidar_odometry SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
+# As in features.cmake: the k-d tree templates compiled here, so ASan builds free what they allocated.
+target_compile_definitions(lvio_lidar_odometry PRIVATE ${PCL_DEFINITIONS} PCL_NO_PRECOMPILE)
 set_target_properties(lvio_lidar_odometry PROPERTIES CXX_VISIBILITY_PRESET hidden POSITION_INDEPENDENT_CODE ON)
 
 lvio_add_plugin(NAME lidar SOURCES src/plugin_entry.cpp)

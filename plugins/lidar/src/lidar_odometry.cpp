@@ -128,6 +128,7 @@ void LidarOdometry::on_scan(Timestamp stamp, const PointCloud& cloud) {
 
 void LidarOdometry::on_keyframe(const KeyframeEvent& ev) {
   if (ev.created_by == ctx_.instance_name()) return;  // track() attached its scan already
+  filling_in_ = false;
   const auto near = std::find_if(scans_.begin(), scans_.end(), [&](const Scan& s) {
     return std::abs(to_seconds(s.stamp - ev.stamp)) <= o_.scan_tolerance;
   });
@@ -177,13 +178,15 @@ void LidarOdometry::track(const Scan& scan) {
   const bool need_keyframe =
       (o_.keyframes == Policy::Always && (!latest || scan.stamp - latest->stamp >= interval)) ||
       (o_.keyframes == Policy::WhenIdle && scan.stamp - (latest ? latest->stamp : *first_scan_) >= interval);
-  if (!need_keyframe && !o_.report_frames) return;
+  // Filling in for a silent keyframe maker, the lidar also writes the output poses until it speaks again.
+  const bool report = o_.report_frames || filling_in_ || (o_.keyframes == Policy::WhenIdle && need_keyframe);
+  if (!need_keyframe && !report) return;
   if (latest && scan.stamp <= latest->stamp) return;  // that keyframe's scan was attached already
   bool deskewed = false;
   const ScanFeatures f = features_of(scan, scan.stamp, &deskewed);
   Eigen::Isometry3d T = predict(scan.stamp).value_or(Eigen::Isometry3d::Identity());
   if (f.ground.empty() && f.surface.empty()) {  // nothing to register: the prediction stands, and no keyframe
-    if (o_.report_frames) ctx_.report_frame_pose(scan.stamp, T);
+    if (report) ctx_.report_frame_pose(scan.stamp, T);
     return;
   }
   RegistrationResult reg;
@@ -192,9 +195,14 @@ void LidarOdometry::track(const Scan& scan) {
     reg = register_scan(f, map_, map_poses(), T, o_.registration);
     T = reg.T_world_scan;
   }
-  if (o_.report_frames) ctx_.report_frame_pose(scan.stamp, T);
+  if (report) ctx_.report_frame_pose(scan.stamp, T);
   remember_pose(scan.stamp, T);
   if (!need_keyframe) return;
+  if (o_.keyframes == Policy::WhenIdle && !filling_in_) {
+    filling_in_ = true;
+    ctx_.diagnostics().warn("filling_in", "no keyframe for " + format_number(o_.keyframe_interval) +
+                                              " s: the lidar makes them until another plugin does again");
+  }
 
   KeyframeState s = latest.value_or(KeyframeState{});
   s.stamp = scan.stamp;

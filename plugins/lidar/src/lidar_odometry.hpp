@@ -69,6 +69,7 @@ class LidarOdometry {
   // The last two body poses this plugin estimated, for constant-velocity prediction and deskew without an IMU.
   std::deque<std::pair<Timestamp, Eigen::Isometry3d>> history_;
   std::optional<Timestamp> first_scan_;
+  bool filling_in_ = false;  // when_idle: the last keyframe is ours, made while nobody else made any
   struct Undeskewed {
     KeyframeId id;
     Timestamp stamp;
