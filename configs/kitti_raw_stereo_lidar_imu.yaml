@@ -5,6 +5,6 @@ include: kitti_raw_stereo_imu.yaml
 
 plugins:
   lidar:
-    channels: {lidar: velodyne}
+    channels: {lidar: velodyne, idle_clock: stereo}
     create_keyframes: when_idle
-    keyframe_interval: 1.0     # s: longer than the stereo plugin's 0.5 s here
+    keyframe_interval: 0.5     # s: the camera silent this long, the lidar makes keyframes until it is back

@@ -7,6 +7,6 @@ include: sim_stereo_imu.yaml
 
 plugins:
   lidar:
-    channels: {lidar: velodyne}
+    channels: {lidar: velodyne, idle_clock: stereo}
     create_keyframes: when_idle
-    keyframe_interval: 1.5     # s: longer than the stereo plugin's longest, so only a blind camera leaves it to us
+    keyframe_interval: 0.5     # s: the camera silent this long, the lidar makes keyframes until it is back

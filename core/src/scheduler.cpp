@@ -8,6 +8,7 @@
 #include <condition_variable>
 #include <deque>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <thread>
 
@@ -73,6 +74,7 @@ struct Task {
   std::function<void()> after;  // runs even when the plugin has failed (keyframe barriers depend on it)
   bool measurement = false;
   Clock::time_point due{};
+  Timestamp stamp = 0;  // of the measurement
 };
 
 }  // namespace
@@ -105,6 +107,7 @@ struct Scheduler::Impl {
     // Threaded mode.
     std::deque<Task> queue;
     std::size_t queued_measurements = 0;
+    std::optional<Timestamp> running_stamp;  // the measurement being handled
     std::mutex m;
     std::condition_variable cv, space;
     bool stop = false;
@@ -190,6 +193,8 @@ struct Scheduler::Impl {
   WorkCounter work;
   std::mutex opt_m;
   std::condition_variable opt_cv;
+  std::mutex lag_m;  // with lag_cv: a measurement was handled (threaded mode)
+  std::condition_variable lag_cv;
   bool opt_stop = false;
   std::mutex solved_m;
   std::condition_variable solved_cv;
@@ -276,10 +281,19 @@ struct Scheduler::Impl {
         slot.queue.pop_front();
         if (task.measurement) {
           --slot.queued_measurements;
+          slot.running_stamp = task.stamp;
           slot.space.notify_all();
         }
       }
       execute(slot, task);
+      if (task.measurement) {
+        {
+          std::lock_guard lock(slot.m);
+          slot.running_stamp.reset();
+        }
+        std::lock_guard lag_lock(lag_m);
+        lag_cv.notify_all();
+      }
       work.done();
     }
   }
@@ -340,6 +354,27 @@ struct Scheduler::Impl {
     return p ? (*p)(stamp) : std::nullopt;
   }
 
+  // As fast as possible, a fast plugin would run seconds of data ahead of a slow one, and events between them
+  // (keyframes, the scan centred on one) would meet out of order. Measurements are held back until every plugin
+  // has handled all those older than `stamp` − max_lag.
+  void hold_within_lag(Timestamp stamp) {
+    const Timestamp horizon = stamp - from_seconds(settings.max_lag_s);
+    const auto caught_up = [&] {
+      for (auto& slot : slots) {
+        std::lock_guard lock(slot->m);
+        if (slot->running_stamp && *slot->running_stamp < horizon) return false;
+        for (const Task& t : slot->queue)
+          if (t.measurement) {
+            if (t.stamp < horizon) return false;
+            break;  // queued in stamp order
+          }
+      }
+      return true;
+    };
+    std::unique_lock lock(lag_m);
+    while (!caught_up()) lag_cv.wait_for(lock, std::chrono::milliseconds(5));
+  }
+
   // Queues m for every subscriber of its channel. Source measurements count against the queue capacity;
   // plugin outputs do not, so two plugins publishing to each other can never block one another.
   void dispatch(const MeasurementPtr& m, bool from_source, Clock::time_point due) {
@@ -355,7 +390,8 @@ struct Scheduler::Impl {
                            },
                            {},
                            from_source,
-                           due});
+                           due,
+                           m->stamp});
       }
     }
   }
@@ -630,6 +666,7 @@ struct Scheduler::Impl {
         std::this_thread::sleep_until(due);
       }
       ++stats.measurements;
+      if (threaded() && settings.rate == 0 && settings.max_lag_s > 0) hold_within_lag(m->stamp);
       dispatch(m, true, due);
       if (!threaded()) drain();
       if (progress) progress(recorder.frame_count(), m->stamp);

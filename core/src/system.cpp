@@ -59,6 +59,10 @@ std::vector<ParamSpec> System::scheduler_specs() {
       ParamSpec::integer("queue_capacity", 64, "messages", "pending measurements per plugin in real-time mode", 1,
                          100000),
       ParamSpec::real("late_threshold", 0.1, "s", "delay after playback time that counts a measurement as late", 0),
+      ParamSpec::real("max_lag", 0.3, "s",
+                      "as fast as possible (rate 0): a measurement waits until every plugin has handled those older "
+                      "by this much (0: no bound)",
+                      0),
   };
 }
 
@@ -104,6 +108,7 @@ System::System(ConfigNode config, const SystemOptions& options) : config_(std::m
   ss.rate = options.rate.value_or(sched.get_double("rate"));
   ss.silence_timeout_s = sched.get_double("silence_timeout");
   ss.queue_capacity = static_cast<std::size_t>(sched.get_int("queue_capacity"));
+  ss.max_lag_s = sched.get_double("max_lag");
   ss.late_threshold_s = sched.get_double("late_threshold");
   ss.trajectory_from = out.get_string("trajectory_from");
 

@@ -22,6 +22,7 @@ struct SchedulerSettings {
   std::size_t queue_capacity = 64;  // pending measurements per plugin before real-time playback drops the oldest
   double late_threshold_s = 0.1;    // a measurement handled this long after its playback time counts as late
   std::string trajectory_from;      // plugin whose frame poses form the trajectory; empty = first that reports
+  double max_lag_s = 0.3;           // as fast as possible: no plugin runs more than this far ahead of another (0: off)
 };
 
 struct RunStats {

@@ -121,14 +121,19 @@ void LidarOdometry::on_scan(Timestamp stamp, const PointCloud& cloud) {
     return attach(ev.id, ev.stamp, scan);
   }
   scans_.push_back(scan);
-  while (scans_.size() > 3) scans_.pop_front();
+  // Kept until another plugin's keyframe may still ask for them: its event can come a little after the scan.
+  while (scans_.front().stamp < stamp - from_seconds(o_.scan_buffer)) scans_.pop_front();
   if (!first_scan_) first_scan_ = stamp;
   if (o_.keyframes != OdometryOptions::KeyframePolicy::Never || o_.report_frames) track(scans_.back());
 }
 
+void LidarOdometry::on_clock(Timestamp stamp) {
+  last_clock_ = stamp;
+  filling_in_ = false;
+}
+
 void LidarOdometry::on_keyframe(const KeyframeEvent& ev) {
   if (ev.created_by == ctx_.instance_name()) return;  // track() attached its scan already
-  filling_in_ = false;
   const auto near = std::find_if(scans_.begin(), scans_.end(), [&](const Scan& s) {
     return std::abs(to_seconds(s.stamp - ev.stamp)) <= o_.scan_tolerance;
   });
@@ -175,11 +180,13 @@ void LidarOdometry::track(const Scan& scan) {
   using Policy = OdometryOptions::KeyframePolicy;
   const auto latest = ctx_.graph().latest_keyframe();
   const Timestamp interval = from_seconds(o_.keyframe_interval * 0.99);
-  const bool need_keyframe =
-      (o_.keyframes == Policy::Always && (!latest || scan.stamp - latest->stamp >= interval)) ||
-      (o_.keyframes == Policy::WhenIdle && scan.stamp - (latest ? latest->stamp : *first_scan_) >= interval);
-  // Filling in for a silent keyframe maker, the lidar also writes the output poses until it speaks again.
-  const bool report = o_.report_frames || filling_in_ || (o_.keyframes == Policy::WhenIdle && need_keyframe);
+  // when_idle: the keyframe maker's input (the idle clock, in this plugin's own stamp-ordered stream) has been
+  // silent for keyframe_interval. Filling in, the lidar also writes the output poses.
+  const bool idle = o_.keyframes == Policy::WhenIdle &&
+                    scan.stamp - last_clock_.value_or(*first_scan_) >= interval;
+  const bool need_keyframe = (o_.keyframes == Policy::Always || idle) &&
+                             (!latest || scan.stamp - latest->stamp >= interval);
+  const bool report = o_.report_frames || idle;
   if (!need_keyframe && !report) return;
   if (latest && scan.stamp <= latest->stamp) return;  // that keyframe's scan was attached already
   bool deskewed = false;
@@ -198,10 +205,10 @@ void LidarOdometry::track(const Scan& scan) {
   if (report) ctx_.report_frame_pose(scan.stamp, T);
   remember_pose(scan.stamp, T);
   if (!need_keyframe) return;
-  if (o_.keyframes == Policy::WhenIdle && !filling_in_) {
+  if (idle && !filling_in_) {
     filling_in_ = true;
-    ctx_.diagnostics().warn("filling_in", "no keyframe for " + format_number(o_.keyframe_interval) +
-                                              " s: the lidar makes them until another plugin does again");
+    ctx_.diagnostics().warn("filling_in", "the idle clock channel is silent for " + format_number(o_.keyframe_interval) +
+                                              " s: the lidar makes the keyframes until it speaks again");
   }
 
   KeyframeState s = latest.value_or(KeyframeState{});

@@ -25,9 +25,10 @@ struct OdometryOptions {
   std::size_t max_surface_factors = 600;  // per keyframe
   double min_degenerate_weight = 0.05;    // floor of a factor's weight along a degenerate direction
   double scan_tolerance = 0.05;     // s: a scan whose stamp is this close to a keyframe's is that keyframe's scan
+  double scan_buffer = 1.0;         // s: scans kept for keyframes whose events come after them
   // never: only attach scans to other plugins' keyframes; always: a keyframe every keyframe_interval from the
-  // first scan on (lidar alone, lidar + IMU); when_idle: only once no keyframe came for keyframe_interval (a camera
-  // gone blind).
+  // first scan on (lidar alone, lidar + IMU); when_idle: only while the idle clock channel (the camera) has been
+  // silent for keyframe_interval.
   enum class KeyframePolicy { Never, Always, WhenIdle } keyframes = KeyframePolicy::Never;
   double keyframe_interval = 0.5;   // s
   bool report_frames = false;       // one output pose per scan (lidar-only runs)
@@ -40,6 +41,7 @@ class LidarOdometry {
   LidarOdometry(PluginContext& ctx, const Eigen::Isometry3d& T_body_lidar, OdometryOptions options);
   void on_scan(Timestamp stamp, const PointCloud& cloud);
   void on_keyframe(const KeyframeEvent& ev);
+  void on_clock(Timestamp stamp);  // when_idle: a message of the keyframe maker's input
   const LocalMap& map() const { return map_; }
 
  private:
@@ -69,7 +71,8 @@ class LidarOdometry {
   // The last two body poses this plugin estimated, for constant-velocity prediction and deskew without an IMU.
   std::deque<std::pair<Timestamp, Eigen::Isometry3d>> history_;
   std::optional<Timestamp> first_scan_;
-  bool filling_in_ = false;  // when_idle: the last keyframe is ours, made while nobody else made any
+  std::optional<Timestamp> last_clock_;
+  bool filling_in_ = false;  // when_idle: making keyframes while the idle clock is silent
   struct Undeskewed {
     KeyframeId id;
     Timestamp stamp;

@@ -11,7 +11,10 @@ PluginSpec LidarPlugin::spec() {
   s.description =
       "Lidar: the paper's plane features (curvature on the range image, SAC ground), scan-to-map registration "
       "in two steps, and point-to-plane factors (families lidar_ground, lidar_surface) in the local window.";
-  s.channels = {{"lidar", "point_cloud", "one sweep per message, stamped mid-sweep; per-point ring and time used"}};
+  s.channels = {{"lidar", "point_cloud", "one sweep per message, stamped mid-sweep; per-point ring and time used"},
+                {"idle_clock", "any",
+                 "create_keyframes: when_idle only: the keyframe maker's input (the camera); its silence starts the "
+                 "filling in"}};
   using P = ParamSpec;
   s.params = {
       P::integer("rows", 64, "beams", "range image rows (HDL-64: 64, VLP-16: 16)", 1, 512),
@@ -42,9 +45,10 @@ PluginSpec LidarPlugin::spec() {
       P::integer("max_ground_factors", 200, "factors", "ground factors per keyframe", 0, 1000000),
       P::integer("max_surface_factors", 600, "factors", "surface factors per keyframe", 0, 1000000),
       P::real("scan_tolerance", 0.05, "s", "a scan this close to a keyframe's stamp is that keyframe's scan", 0, 10),
+      P::real("scan_buffer", 1.0, "s", "scans kept for keyframes whose events come after them", 0.1, 60),
       P::text("create_keyframes", "never",
               "never: attach scans to other plugins' keyframes; always: a keyframe every keyframe_interval "
-              "(lidar alone, lidar + IMU); when_idle: only when no keyframe came for keyframe_interval",
+              "(lidar alone, lidar + IMU); when_idle: while the idle_clock channel is silent for keyframe_interval",
               {"never", "always", "when_idle"}),
       P::real("keyframe_interval", 0.5, "s", "see create_keyframes", 0.01, 3600),
       P::boolean("report_frames", false, "report one output pose per scan (when no camera reports frames)"),
@@ -77,6 +81,7 @@ void LidarPlugin::configure(PluginContext& ctx, const Params& p) {
   o.max_ground_factors = static_cast<std::size_t>(p.get_int("max_ground_factors"));
   o.max_surface_factors = static_cast<std::size_t>(p.get_int("max_surface_factors"));
   o.scan_tolerance = p.get_double("scan_tolerance");
+  o.scan_buffer = p.get_double("scan_buffer");
   const std::string& policy = p.get_string("create_keyframes");
   using Policy = OdometryOptions::KeyframePolicy;
   o.keyframes = policy == "always" ? Policy::Always : policy == "when_idle" ? Policy::WhenIdle : Policy::Never;
@@ -104,6 +109,8 @@ void LidarPlugin::configure(PluginContext& ctx, const Params& p) {
     if (!cloud) return ctx.diagnostics().warn("payload", "ignoring a non-point-cloud payload on the lidar channel");
     odometry_->on_scan(m.stamp, *cloud);
   });
+  if (o.keyframes == OdometryOptions::KeyframePolicy::WhenIdle)
+    ctx.subscribe(ctx.channel("idle_clock"), [this](const Measurement& m) { odometry_->on_clock(m.stamp); });
 }
 
 void LidarPlugin::on_keyframe(const KeyframeEvent& ev) { odometry_->on_keyframe(ev); }
