@@ -399,6 +399,49 @@ TEST(SchedulerRealtime, MaxRateNeverDrops) {
   EXPECT_EQ(slow->handled.load(), 50);
 }
 
+// Handles "a" slowly and publishes how far it got; a fast subscriber of "a" measures its lead over it.
+class Progress final : public Plugin {
+ public:
+  explicit Progress(std::atomic<Timestamp>* slow_done, bool slow) : slow_done_(slow_done), slow_(slow) {}
+  void configure(PluginContext& ctx, const Params&) override {
+    ctx.subscribe("a", [this](const Measurement& m) {
+      if (slow_) {
+        std::this_thread::sleep_for(std::chrono::microseconds(500));
+        *slow_done_ = m.stamp;
+      } else {
+        lead = std::max<Timestamp>(lead, m.stamp - slow_done_->load());
+      }
+    });
+  }
+  Timestamp lead = 0;  // fast: the most it ran ahead of the slow one's last handled stamp
+
+ private:
+  std::atomic<Timestamp>* slow_done_;
+  bool slow_;
+};
+
+Timestamp fast_lead(double max_lag_s) {
+  FactorGraph graph;
+  SchedulerSettings s = mode(false, 0.0);
+  s.max_lag_s = max_lag_s;
+  Scheduler sched(graph, s);
+  std::vector<MeasurementPtr> a;
+  for (int i = 1; i <= 200; ++i) a.push_back(tick("a", i * ms));
+  sched.add_source("s", std::make_shared<ListSource>(a), channels_spec({"a"}), {});
+  std::atomic<Timestamp> slow_done{0};
+  sched.add_plugin("slow", std::make_shared<Progress>(&slow_done, true), {}, {});
+  auto fast = std::make_shared<Progress>(&slow_done, false);
+  sched.add_plugin("fast", fast, {}, {});
+  sched.run();
+  return fast->lead;
+}
+
+TEST(SchedulerRealtime, AtMaxRateNoPluginRunsFurtherAheadThanMaxLag) {
+  EXPECT_LE(fast_lead(0.010), 12 * ms) << "10 ms bound, 1 ms between measurements";
+  // Without the bound the fast one runs a queue's length (64 measurements) ahead.
+  EXPECT_GT(fast_lead(0), 40 * ms);
+}
+
 TEST(Scheduler, SubscribingToAnUnpublishedChannelIsAConfigError) {
   FactorGraph graph;
   Scheduler sched(graph, mode(true));
