@@ -1,6 +1,7 @@
 #pragma once
 // SO(3) pieces every factor on keyframe rotations needs: the log map, the skew matrix, and the step from an
-// analytic Jacobian in a rotation vector to the 4-wide ambient Jacobian of the keyframe's quaternion block.
+// analytic Jacobian in a rotation vector to the 4-wide ambient Jacobian of the keyframe's quaternion block; and
+// the constant-velocity scaling of a relative motion.
 #include <ceres/manifold.h>
 
 #include <Eigen/Geometry>
@@ -37,6 +38,17 @@ Eigen::Matrix<T, 3, 1> rotation_log(Eigen::Quaternion<T> q) {
   const T n = q.vec().norm();
   const T scale = n < T(1e-9) ? T(2) : T(2) * atan2(n, q.w()) / n;
   return scale * q.vec();
+}
+
+// A fraction of a relative motion at constant velocity: the rotation's angle about the same axis and the
+// translation, both scaled (fraction > 1 extrapolates). Deskewing, constant-velocity prediction and pose
+// interpolation all need it.
+inline Eigen::Isometry3d scaled_motion(const Eigen::Isometry3d& delta, double fraction) {
+  const Eigen::AngleAxisd aa(delta.rotation());
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(aa.angle() * fraction, aa.axis()).toRotationMatrix();
+  T.translation() = delta.translation() * fraction;
+  return T;
 }
 
 }  // namespace lvio

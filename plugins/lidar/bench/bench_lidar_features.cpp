@@ -10,16 +10,9 @@
 
 namespace {
 
-std::string drive_dir() {
-  const char* env = std::getenv("LVIO_DATA_DIR");
-  const std::filesystem::path data =
-      env ? std::filesystem::path(env) : std::filesystem::path(LVIO_SOURCE_DIR) / ".." / "shared" / "data";
-  return (data / "kitti_raw/2011_09_26/2011_09_26_drive_0013_sync").lexically_normal().string();
-}
-
 const lvio::lidar::test::KittiScans& scans() {
-  static const lvio::lidar::test::KittiScans s = std::filesystem::exists(drive_dir())
-                                                     ? lvio::lidar::test::load_kitti_scans(drive_dir(), 20)
+  static const lvio::lidar::test::KittiScans s = std::filesystem::exists(lvio::lidar::test::drive_0013_dir())
+                                                     ? lvio::lidar::test::load_kitti_scans(lvio::lidar::test::drive_0013_dir(), 20)
                                                      : lvio::lidar::test::KittiScans{};
   return s;
 }
@@ -27,7 +20,7 @@ const lvio::lidar::test::KittiScans& scans() {
 void BM_ExtractFeatures(benchmark::State& state) {
   const auto& s = scans();
   if (s.clouds.empty()) {
-    state.SkipWithError(("no KITTI raw drive_0013 scans at " + drive_dir()).c_str());
+    state.SkipWithError(("no KITTI raw drive_0013 scans at " + lvio::lidar::test::drive_0013_dir()).c_str());
     return;
   }
   const lvio::lidar::SweepMotion motion = [](double dt) {

@@ -11,13 +11,6 @@
 
 namespace {
 
-std::string drive_dir() {
-  const char* env = std::getenv("LVIO_DATA_DIR");
-  const std::filesystem::path data =
-      env ? std::filesystem::path(env) : std::filesystem::path(LVIO_SOURCE_DIR) / ".." / "shared" / "data";
-  return (data / "kitti_raw/2011_09_26/2011_09_26_drive_0013_sync").lexically_normal().string();
-}
-
 struct Sequence {
   std::vector<lvio::lidar::ScanFeatures> features;
   std::vector<Eigen::Isometry3d> poses;  // each sweep registered to the ones before it
@@ -26,8 +19,8 @@ struct Sequence {
 const Sequence& sequence() {
   static const Sequence seq = [] {
     Sequence s;
-    if (!std::filesystem::exists(drive_dir())) return s;
-    const auto scans = lvio::lidar::test::load_kitti_scans(drive_dir(), 24);
+    if (!std::filesystem::exists(lvio::lidar::test::drive_0013_dir())) return s;
+    const auto scans = lvio::lidar::test::load_kitti_scans(lvio::lidar::test::drive_0013_dir(), 24);
     for (const auto& c : scans.clouds)
       s.features.push_back(lvio::lidar::extract_features(c, scans.T_body_velo, 0, {}, {}, {}));
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity(), step = Eigen::Isometry3d::Identity();
@@ -53,7 +46,7 @@ const Sequence& sequence() {
 void BM_RegisterScan(benchmark::State& state) {
   const Sequence& s = sequence();
   if (s.features.size() < 4) {
-    state.SkipWithError(("no KITTI raw drive_0013 scans at " + drive_dir()).c_str());
+    state.SkipWithError(("no KITTI raw drive_0013 scans at " + lvio::lidar::test::drive_0013_dir()).c_str());
     return;
   }
   std::size_t i = 3, matches = 0;

@@ -5,19 +5,11 @@
 #include <string>
 #include <utility>
 
+#include "lvio/so3.hpp"
 #include "point_to_plane_factor.hpp"
 
 namespace lvio::lidar {
 namespace {
-
-// T_a⁻¹T_b scaled to a fraction of itself, as constant velocity (rotation about a fixed axis, straight line).
-Eigen::Isometry3d scaled(const Eigen::Isometry3d& delta, double fraction) {
-  const Eigen::AngleAxisd aa(delta.rotation());
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = Eigen::AngleAxisd(aa.angle() * fraction, aa.axis()).toRotationMatrix();
-  T.translation() = delta.translation() * fraction;
-  return T;
-}
 
 // Every `step`-th element so that at most `limit` remain, spread over the whole set.
 template <class T>
@@ -44,7 +36,7 @@ std::optional<Eigen::Isometry3d> LidarOdometry::predict(Timestamp t) const {
   if (history_.size() < 2 || history_.back().first == history_.front().first) return last;
   const Eigen::Isometry3d delta = history_.front().second.inverse() * last;
   const double fraction = to_seconds(t - history_.back().first) / to_seconds(history_.back().first - history_.front().first);
-  return last * scaled(delta, fraction);
+  return last * scaled_motion(delta, fraction);
 }
 
 SweepMotion LidarOdometry::sweep_motion(Timestamp reference) const {
@@ -61,7 +53,7 @@ SweepMotion LidarOdometry::sweep_motion(Timestamp reference) const {
     if (span <= 0) return {};
   }
   const Eigen::Isometry3d delta = before->inverse() * *at;  // the motion over `span`, ending at the reference
-  return [delta, span](double dt) { return scaled(delta, dt / span); };
+  return [delta, span](double dt) { return scaled_motion(delta, dt / span); };
 }
 
 ScanFeatures LidarOdometry::features_of(const Scan& scan, Timestamp reference, bool* deskewed) {

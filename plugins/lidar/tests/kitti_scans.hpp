@@ -2,6 +2,7 @@
 // Real HDL-64E sweeps of a KITTI raw drive with their per-point ring and time (as the kitti_raw source publishes
 // them) and the lidar's pose in the body (IMU) frame, for the tests and the benchmark.
 #include <Eigen/Geometry>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -18,6 +19,15 @@ struct KittiScans {
   Eigen::Isometry3d T_body_velo = Eigen::Isometry3d::Identity();
   std::vector<PointCloud> clouds;
 };
+
+// The drive_0013 excerpt of $LVIO_DATA_DIR, else of ../shared/data from the project root (benchmarks; the tests
+// use lvio_test/data.hpp, which also skips them when it is absent).
+inline std::string drive_0013_dir() {
+  const char* env = std::getenv("LVIO_DATA_DIR");
+  const std::filesystem::path data =
+      env ? std::filesystem::path(env) : std::filesystem::path(LVIO_SOURCE_DIR) / ".." / "shared" / "data";
+  return (data / "kitti_raw/2011_09_26/2011_09_26_drive_0013_sync").lexically_normal().string();
+}
 
 // The first `max` sweeps of the drive folder (its parent holds the calibration files).
 inline KittiScans load_kitti_scans(const std::string& drive_dir, std::size_t max) {

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "lvio/kitti_raw/kitti_raw_source.hpp"
+#include "lvio/so3.hpp"
 #include "lvio_test/data.hpp"
 #include "lvio_test/source_harness.hpp"
 #include "scan_registration.hpp"
@@ -36,12 +37,7 @@ struct Drive {
     while (i + 1 < truth.size() && truth[i].stamp < t) ++i;
     const StampedPose &a = truth[i - 1], &b = truth[i];
     const double f = to_seconds(t - a.stamp) / to_seconds(b.stamp - a.stamp);
-    const Eigen::Isometry3d delta = a.pose.inverse() * b.pose;
-    const Eigen::AngleAxisd aa(delta.rotation());
-    Eigen::Isometry3d step = Eigen::Isometry3d::Identity();
-    step.linear() = Eigen::AngleAxisd(aa.angle() * f, aa.axis()).toRotationMatrix();
-    step.translation() = delta.translation() * f;
-    return a.pose * step;
+    return a.pose * scaled_motion(a.pose.inverse() * b.pose, f);
   }
 };
 

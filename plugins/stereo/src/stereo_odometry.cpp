@@ -1,6 +1,7 @@
 #include "stereo_odometry.hpp"
 
 #include "lvio/diagnostics.hpp"
+#include "lvio/so3.hpp"
 
 namespace lvio::stereo {
 
@@ -27,12 +28,7 @@ Eigen::Isometry3d StereoOdometry::predict(Timestamp stamp, bool* from_predictor)
   const double span = to_seconds(b.stamp - a.stamp);
   if (span <= 0) return b.T_world_body;
   const double s = to_seconds(stamp - b.stamp) / span;
-  const Eigen::Isometry3d delta = a.T_world_body.inverse() * b.T_world_body;
-  const Eigen::AngleAxisd aa(delta.rotation());
-  Eigen::Isometry3d scaled = Eigen::Isometry3d::Identity();
-  scaled.linear() = Eigen::AngleAxisd(aa.angle() * s, aa.axis()).toRotationMatrix();
-  scaled.translation() = delta.translation() * s;
-  return b.T_world_body * scaled;
+  return b.T_world_body * scaled_motion(a.T_world_body.inverse() * b.T_world_body, s);
 }
 
 void StereoOdometry::track(const Pyramid& pyramid, const Eigen::Isometry3d& T_world_body_pred) {
