@@ -32,10 +32,11 @@ std::optional<Eigen::Isometry3d> LidarOdometry::predict(Timestamp t) const {
     const auto kf = ctx_.graph().latest_keyframe();
     return kf ? std::optional<Eigen::Isometry3d>(kf->pose()) : std::nullopt;
   }
-  const Eigen::Isometry3d last = history_.back().second;
-  if (history_.size() < 2 || history_.back().first == history_.front().first) return last;
-  const Eigen::Isometry3d delta = history_.front().second.inverse() * last;
-  const double fraction = to_seconds(t - history_.back().first) / to_seconds(history_.back().first - history_.front().first);
+  const Eigen::Isometry3d last = world(history_.back());
+  if (history_.size() < 2 || history_.back().stamp == history_.front().stamp) return last;
+  const Eigen::Isometry3d delta = world(history_.front()).inverse() * last;
+  const double fraction =
+      to_seconds(t - history_.back().stamp) / to_seconds(history_.back().stamp - history_.front().stamp);
   return last * scaled_motion(delta, fraction);
 }
 
@@ -47,9 +48,9 @@ SweepMotion LidarOdometry::sweep_motion(Timestamp reference) const {
   double span = kSpan;
   if (!before || !at) {  // no IMU: constant velocity between the last two poses this plugin knows
     if (history_.size() < 2) return {};
-    before = history_.front().second;
-    at = history_.back().second;
-    span = to_seconds(history_.back().first - history_.front().first);
+    before = world(history_.front());
+    at = world(history_.back());
+    span = to_seconds(history_.back().stamp - history_.front().stamp);
     if (span <= 0) return {};
   }
   const Eigen::Isometry3d delta = before->inverse() * *at;  // the motion over `span`, ending at the reference
@@ -88,9 +89,15 @@ std::vector<Eigen::Isometry3d> LidarOdometry::map_poses() const {
   return poses;
 }
 
+Eigen::Isometry3d LidarOdometry::world(const PoseRecord& r) const {
+  const auto kf = r.anchor ? ctx_.graph().keyframe(r.anchor) : std::nullopt;
+  return kf ? Eigen::Isometry3d(kf->pose() * r.T_anchor_body) : r.T_anchor_body;
+}
+
 void LidarOdometry::remember_pose(Timestamp t, const Eigen::Isometry3d& T) {
-  if (!history_.empty() && history_.back().first >= t) history_.clear();  // time went back: start over
-  history_.emplace_back(t, T);
+  if (!history_.empty() && history_.back().stamp >= t) history_.clear();  // time went back: start over
+  const auto kf = ctx_.graph().latest_keyframe();
+  history_.push_back({t, kf ? kf->id : 0, kf ? Eigen::Isometry3d(kf->pose().inverse() * T) : T});
   while (history_.size() > 2) history_.pop_front();
   redeskew_map();
 }
@@ -207,8 +214,8 @@ void LidarOdometry::track(const Scan& scan) {
   s.stamp = scan.stamp;
   s.set_pose(T);
   if (history_.size() == 2)
-    s.velocity = (history_.back().second.translation() - history_.front().second.translation()) /
-                 to_seconds(history_.back().first - history_.front().first);
+    s.velocity = (world(history_.back()).translation() - world(history_.front()).translation()) /
+                 to_seconds(history_.back().stamp - history_.front().stamp);
   const KeyframeId id = ctx_.add_keyframe(s);
   if (!map_.empty()) add_factors(id, reg);
   add_to_map(id, scan.stamp, scan, f, deskewed);

@@ -69,7 +69,14 @@ class LidarOdometry {
   std::deque<Scan> scans_;                 // recent scans not yet attached
   std::deque<KeyframeEvent> waiting_;      // keyframes whose scan has not arrived
   // The last two body poses this plugin estimated, for constant-velocity prediction and deskew without an IMU.
-  std::deque<std::pair<Timestamp, Eigen::Isometry3d>> history_;
+  // Held relative to the keyframe newest at the time, so they follow the window's corrections.
+  struct PoseRecord {
+    Timestamp stamp;
+    KeyframeId anchor;  // 0: none
+    Eigen::Isometry3d T_anchor_body;
+  };
+  Eigen::Isometry3d world(const PoseRecord& r) const;
+  std::deque<PoseRecord> history_;
   std::optional<Timestamp> first_scan_;
   std::optional<Timestamp> last_clock_;
   bool filling_in_ = false;  // when_idle: making keyframes while the idle clock is silent
