@@ -18,20 +18,21 @@ using Harness = lvio::test::PluginHarness<LidarPlugin>;
 constexpr double kSpeed = 5.0;  // m/s along x
 constexpr Timestamp kPeriod = 100'000'000;
 
-Calibration calibration() {
+Calibration calibration(const Eigen::Isometry3d& T_body_lidar = Eigen::Isometry3d::Identity()) {
   Calibration c;
-  c.body_frame = "lidar";
-  c.channels["lidar"] = ChannelCalibration{};
+  c.body_frame = "body";
+  c.channels["lidar"].T_body_sensor = T_body_lidar;
   return c;
 }
 
 // The scan whose mid-sweep stamp is k periods after the start, of the test scene, while driving along x.
-Measurement scan(int k, const test::Scene& scene = {}) {
+Measurement scan(int k, const test::Scene& scene = {},
+                 const Eigen::Isometry3d& T_body_lidar = Eigen::Isometry3d::Identity()) {
   const double mid = 0.1 * k;
-  const test::SensorPose pose = [mid](double t) {  // t: seconds since this sweep started
+  const test::SensorPose pose = [mid, T_body_lidar](double t) {  // t: seconds since this sweep started
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
     T.translation().x() = kSpeed * (mid + t - 0.05);
-    return T;
+    return T * T_body_lidar;
   };
   return Measurement{k * kPeriod, "lidar", test::render(scene, ScanModel{}, pose)};
 }
@@ -60,6 +61,25 @@ TEST(LidarPlugin, AloneItMakesKeyframesAndFollowsTheMotion) {
   // The window's solution keeps the keyframes on the motion too.
   for (const auto& kf : h.graph().keyframes())
     EXPECT_NEAR(kf.position.x(), kSpeed * to_seconds(kf.stamp), 0.03);
+}
+
+TEST(LidarPlugin, ATiltedLidarFindsItsGroundAndFollowsTheMotion) {
+  // Pitched 12° down and rolled 8°, 0.3 m up: a lidar mounted at an angle, as KAIST's are.
+  Eigen::Isometry3d T_body_lidar = Eigen::Isometry3d::Identity();
+  T_body_lidar.linear() = (Eigen::AngleAxisd(12 * M_PI / 180, Eigen::Vector3d::UnitY()) *
+                           Eigen::AngleAxisd(8 * M_PI / 180, Eigen::Vector3d::UnitX()))
+                              .toRotationMatrix();
+  T_body_lidar.translation() = Eigen::Vector3d(0, 0, 0.3);
+  Harness h(calibration(T_body_lidar), {}, "lidar");
+  h.configure("{create_keyframes: always, keyframe_interval: 0.2, report_frames: true}");
+  for (int k = 0; k < 8; ++k) h.feed(scan(k, {}, T_body_lidar));
+  EXPECT_EQ(counter(h, "scans_without_ground"), 0);
+  EXPECT_GT(h.graph().factor_count("lidar_ground"), 0u);
+  ASSERT_EQ(h.frame_poses.size(), 8u);
+  for (const auto& [stamp, T] : h.frame_poses) {
+    EXPECT_NEAR(T.translation().x(), kSpeed * to_seconds(stamp), 0.03);
+    EXPECT_LT(Eigen::AngleAxisd(T.rotation()).angle(), 0.1 * M_PI / 180);
+  }
 }
 
 TEST(LidarPlugin, AttachesEachKeyframesScanWhetherItComesBeforeOrAfterTheKeyframe) {
