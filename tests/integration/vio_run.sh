@@ -99,15 +99,24 @@ case "$case" in
     ;;
   lidar_sim_faults)
     # 10 s of featureless walled corridor from 10 s (two turns and a climb): the estimate must not run off along
-    # it. (The registration's information along the corridor stays at 0.03-0.05 per match there, well above the
-    # degeneracy threshold, because the route turns and climbs inside it; the degenerate case itself is
-    # tests/test_registration.cpp's corridor.) Then a camera blind for 3 s: the lidar makes the keyframes meanwhile.
+    # it, and the lidar reports the sweeps whose surfaces leave a direction unconstrained.
     need "$data/kitti_odometry/poses/00.txt"
     sim corridor --frames 300 --lidar-degenerate 10:20
     "${score[@]}" --config "$src/configs/sim_lidar_imu.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
-      --out "$work/corridor_lidar_imu" --check 'ate_rmse_m<=0.5' --check 'frames==300'
+      --out "$work/corridor_lidar_imu" --check 'ate_rmse_m<=0.5' --check 'frames==300' \
+      --check 'counter:lidar.degenerate_scans>=1'
     "${score[@]}" --config "$src/configs/sim_lidar.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
-      --out "$work/corridor_lidar" --check 'ate_rmse_m<=0.5' --check 'frames==300'
+      --out "$work/corridor_lidar" --check 'ate_rmse_m<=0.5' --check 'frames==300' \
+      --check 'counter:lidar.degenerate_scans>=1'
+    # A straight, level 272 m corridor (3-37 s of a straight drive at 8 m/s): its middle is degenerate along the
+    # axis for the lidar, which must say so for most of it, and lidar + IMU must not run off.
+    /usr/bin/python3 -c "import sys; sys.stdout.writelines(f'1 0 0 0 0 1 0 0 0 0 1 {0.8 * i:.6f}\\n' for i in range(420))" \
+      > "$work/straight_poses.txt"
+    sim straight --trajectory "$work/straight_poses.txt" --frames 400 --lidar-degenerate 3:37
+    "${score[@]}" --config "$src/configs/sim_lidar_imu.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
+      --out "$work/straight_lidar_imu" --check 'ate_rmse_m<=0.5' --check 'counter:lidar.degenerate_scans>=20'
+    "${score[@]}" --config "$src/configs/sim_lidar.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
+      --out "$work/straight_lidar" --check 'ate_rmse_m<=0.5' --check 'counter:lidar.degenerate_scans>=20'
     sim blind --frames 300 --drop camera:10:13
     "${score[@]}" --config "$src/configs/sim_stereo_lidar_imu.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
       --out "$work/blind_stereo_lidar_imu" --check 'ate_rmse_m<=0.5' --check 'counter:lidar.keyframes_made>=2' \

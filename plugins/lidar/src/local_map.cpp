@@ -4,6 +4,7 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
 #include <map>
@@ -113,6 +114,12 @@ std::optional<PlaneMatch> WorldMap::match(FeatureKind kind, const Eigen::Vector3
   m.plane.normal = T.linear().transpose() * world.normal;
   m.plane.offset = world.offset + world.normal.dot(T.translation());
   m.point_distance = world.distance(point_world);
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (int i = 0; i < k_query; ++i) mean += at(i) / k_query;
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (int i = 0; i < k_query; ++i) cov += (at(i) - mean) * (at(i) - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  m.surface_normal = T.linear().transpose() * eig.eigenvectors().col(0);
   return m;
 }
 

@@ -21,6 +21,9 @@ struct PlaneMatch {
   KeyframeId map_keyframe = 0;
   Plane plane;                // in the map keyframe's body frame
   double point_distance = 0;  // the scan point's signed distance to it, m
+  // The normal fitted to all the neighbours (the 3 and the checked ones), map keyframe frame: smoother than the
+  // 3-point plane's, for judging which directions the surfaces constrain.
+  Eigen::Vector3d surface_normal = Eigen::Vector3d::UnitZ();
 };
 
 struct MatchOptions {

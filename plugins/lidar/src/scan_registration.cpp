@@ -45,9 +45,13 @@ class Problem {
     }
   }
 
-  // Residual and Jacobian in y = (φ · lever, δp), world-frame left perturbation.
-  double residual(const Correspondence& c, const Eigen::Isometry3d& T, Vector6* J) const {
-    const WorldPlane w = to_world(c.match);
+  // Residual and Jacobian in y = (φ · lever, δp), world-frame left perturbation. With `surface`, the Jacobian
+  // uses the neighbourhood's fitted normal instead of the 3-point plane's: the information it sums is then what
+  // the surface offers, not what the noise of three points adds in every direction (on a corridor 0.0002-0.0009
+  // per match along its axis against 0.04 with 3-point normals).
+  double residual(const Correspondence& c, const Eigen::Isometry3d& T, Vector6* J, bool surface = false) const {
+    WorldPlane w = to_world(c.match);
+    if (surface) w.normal = poses_.at(c.match.map_keyframe).linear() * c.match.surface_normal;
     const Eigen::Vector3d Rp = T.linear() * c.point;
     if (J) {
       J->head<3>() = Rp.cross(w.normal) / o_.rotation_lever;
@@ -60,12 +64,12 @@ class Problem {
 
   // Information and gradient over the correspondences; returns the count used.
   std::size_t normal_equations(const std::vector<Correspondence>& cs, const Eigen::Isometry3d& T, Matrix6& H,
-                               Vector6& g) const {
+                               Vector6& g, bool surface = false) const {
     H.setZero();
     g.setZero();
     for (const auto& c : cs) {
       Vector6 J;
-      const double r = residual(c, T, &J);
+      const double r = residual(c, T, &J, surface);
       const double w = huber_weight(r);
       H.noalias() += w * J * J.transpose();
       g.noalias() += w * r * J;
@@ -138,7 +142,7 @@ int analyse_degeneracy(const std::vector<Correspondence>& correspondences, const
   const Problem problem(map, T_world_map, nullptr, options);
   Matrix6 H;
   Vector6 g;
-  const std::size_t n = problem.normal_equations(correspondences, T_world_scan, H, g);
+  const std::size_t n = problem.normal_equations(correspondences, T_world_scan, H, g, /*surface=*/true);
   if (n == 0) {
     eigenvalues.setZero();
     eigenvectors.setIdentity();
@@ -159,7 +163,7 @@ std::vector<double> degenerate_shares(const RegistrationResult& reg, const Local
   const auto V = reg.eigenvectors.leftCols(reg.degenerate_directions);  // eigenvalues ascend
   for (std::size_t i = 0; i < shares.size(); ++i) {
     Vector6 J;
-    problem.residual(reg.correspondences[i], reg.T_world_scan, &J);
+    problem.residual(reg.correspondences[i], reg.T_world_scan, &J, /*surface=*/true);
     const double total = J.squaredNorm();
     shares[i] = total > 0 ? (V.transpose() * J).squaredNorm() / total : 0.0;
   }
