@@ -9,19 +9,6 @@
 #include "point_to_plane_factor.hpp"
 
 namespace lvio::lidar {
-namespace {
-
-// Every `step`-th element so that at most `limit` remain, spread over the whole set.
-template <class T>
-std::vector<T> spread(const std::vector<T>& v, std::size_t limit) {
-  if (v.size() <= limit || limit == 0) return v;
-  std::vector<T> out;
-  out.reserve(limit);
-  for (std::size_t i = 0; i < limit; ++i) out.push_back(v[i * v.size() / limit]);
-  return out;
-}
-
-}  // namespace
 
 LidarOdometry::LidarOdometry(PluginContext& ctx, const Eigen::Isometry3d& T_body_lidar, OdometryOptions options)
     : ctx_(ctx), T_body_lidar_(T_body_lidar), o_(std::move(options)), map_(o_.map_keyframes) {}
@@ -252,8 +239,8 @@ void LidarOdometry::add_factors(KeyframeId id, const RegistrationResult& reg) {
     }
     ctx_.diagnostics().count(family + "_factors", static_cast<std::int64_t>(indices.size()));
   };
-  add(spread(ground, o_.max_ground_factors), o_.ground_sigma, "lidar_ground");
-  add(spread(surface, o_.max_surface_factors), o_.surface_sigma, "lidar_surface");
+  add(spread_evenly(ground, o_.max_ground_factors), o_.ground_sigma, "lidar_ground");
+  add(spread_evenly(surface, o_.max_surface_factors), o_.surface_sigma, "lidar_surface");
 }
 
 }  // namespace lvio::lidar

@@ -114,6 +114,7 @@ std::optional<PlaneMatch> WorldMap::match(FeatureKind kind, const Eigen::Vector3
   m.plane.normal = T.linear().transpose() * world.normal;
   m.plane.offset = world.offset + world.normal.dot(T.translation());
   m.point_distance = world.distance(point_world);
+  if (!options.fit_normal) return m;
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (int i = 0; i < k_query; ++i) mean += at(i) / k_query;
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();

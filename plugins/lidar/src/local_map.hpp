@@ -21,8 +21,8 @@ struct PlaneMatch {
   KeyframeId map_keyframe = 0;
   Plane plane;                // in the map keyframe's body frame
   double point_distance = 0;  // the scan point's signed distance to it, m
-  // The normal fitted to all the neighbours (the 3 and the checked ones), map keyframe frame: smoother than the
-  // 3-point plane's, for judging which directions the surfaces constrain.
+  // With MatchOptions::fit_normal, the normal fitted to all the neighbours (the 3 and the checked ones), map
+  // keyframe frame: smoother than the 3-point plane's, for judging which directions the surfaces constrain.
   Eigen::Vector3d surface_normal = Eigen::Vector3d::UnitZ();
 };
 
@@ -31,6 +31,7 @@ struct MatchOptions {
   double min_corner_sine = 0.2;         // the 3 points' triangle must not be a sliver (sine of its smallest angle)
   int check_neighbours = 2;             // further nearest points that must lie on the plane, so it is a surface
   double max_plane_deviation = 0.2;     // m: how far those may be from the plane through the 3
+  bool fit_normal = false;              // also fit PlaneMatch::surface_normal (costs an eigen-decomposition)
 };
 
 class WorldMap;

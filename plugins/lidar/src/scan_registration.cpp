@@ -37,10 +37,13 @@ class Problem {
   }
 
   // Correspondences of one kind at pose T, outliers dropped.
+  // With `fit_normal`, each match also gets its neighbourhood's fitted normal (for the degeneracy analysis only).
   void associate(FeatureKind kind, const std::vector<Eigen::Vector3d>& points, const Eigen::Isometry3d& T,
-                 std::vector<Correspondence>& out) const {
+                 std::vector<Correspondence>& out, bool fit_normal = false) const {
+    MatchOptions match = o_.match;
+    match.fit_normal = fit_normal;
     for (const auto& p : points) {
-      const auto m = world_->match(kind, T * p, o_.match);
+      const auto m = world_->match(kind, T * p, match);
       if (m && std::abs(m->point_distance) <= o_.max_point_distance) out.push_back({kind, p, *m});
     }
   }
@@ -82,15 +85,6 @@ class Problem {
   std::map<KeyframeId, Eigen::Isometry3d> poses_;
   const RegistrationOptions& o_;
 };
-
-// Every k-th point so that at most `limit` remain, spread over the whole set.
-std::vector<Eigen::Vector3d> spread(const std::vector<Eigen::Vector3d>& v, std::size_t limit) {
-  if (v.size() <= limit) return v;
-  std::vector<Eigen::Vector3d> out;
-  out.reserve(limit);
-  for (std::size_t i = 0; i < limit; ++i) out.push_back(v[i * v.size() / limit]);
-  return out;
-}
 
 void apply(Eigen::Isometry3d& T, const Vector6& y, double lever) {
   const Eigen::Vector3d phi = y.head<3>() / lever;
@@ -178,8 +172,8 @@ RegistrationResult register_scan(const ScanFeatures& scan, const LocalMap& map,
   if (map.empty()) return res;
   const WorldMap world = map.in_world(T_world_map);
   const Problem problem(map, T_world_map, &world, options);
-  const std::vector<Eigen::Vector3d> ground = spread(scan.ground, options.max_ground_points);
-  const std::vector<Eigen::Vector3d> surface = spread(scan.surface, options.max_surface_points);
+  const std::vector<Eigen::Vector3d> ground = spread_evenly(scan.ground, options.max_ground_points);
+  const std::vector<Eigen::Vector3d> surface = spread_evenly(scan.surface, options.max_surface_points);
   // Level coordinates y = (φx, φy, φz, x, y, z): ground holds roll, pitch and z, planes yaw, x and y.
   constexpr std::array<int, 3> kGroundAxes{0, 1, 5}, kSurfaceAxes{2, 3, 4};
   const auto two_steps = [&](const Problem& p, const RegistrationOptions& o) {
@@ -201,9 +195,9 @@ RegistrationResult register_scan(const ScanFeatures& scan, const LocalMap& map,
     two_steps(Problem(map, T_world_map, &world, coarse), coarse);
   }
   two_steps(problem, options);
-  problem.associate(FeatureKind::Ground, ground, res.T_world_scan, res.correspondences);
+  problem.associate(FeatureKind::Ground, ground, res.T_world_scan, res.correspondences, /*fit_normal=*/true);
   res.ground_matches = res.correspondences.size();
-  problem.associate(FeatureKind::Surface, surface, res.T_world_scan, res.correspondences);
+  problem.associate(FeatureKind::Surface, surface, res.T_world_scan, res.correspondences, /*fit_normal=*/true);
   res.surface_matches = res.correspondences.size() - res.ground_matches;
   double sq = 0;
   for (const auto& c : res.correspondences) sq += std::pow(problem.residual(c, res.T_world_scan, nullptr), 2);

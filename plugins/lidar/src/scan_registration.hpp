@@ -25,6 +25,16 @@ struct RegistrationOptions {
   MatchOptions match;
 };
 
+// At most `limit` elements of `v`, evenly spread over it (all of them when `limit` is 0).
+template <class T>
+std::vector<T> spread_evenly(const std::vector<T>& v, std::size_t limit) {
+  if (v.size() <= limit || limit == 0) return v;
+  std::vector<T> out;
+  out.reserve(limit);
+  for (std::size_t i = 0; i < limit; ++i) out.push_back(v[i * v.size() / limit]);
+  return out;
+}
+
 struct Correspondence {
   FeatureKind kind = FeatureKind::Surface;
   Eigen::Vector3d point = Eigen::Vector3d::Zero();  // in the scan's body frame
