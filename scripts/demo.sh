@@ -4,7 +4,8 @@
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 "$root/scripts/install-deps.sh"
-"$root/scripts/build.sh"
+# Only what the demo runs: the tests and benchmarks are built by scripts/test.sh.
+BUILD_TARGETS="fusion_sim fusion_host fusion_eval lvio_kitti_raw lvio_stereo lvio_imu" "$root/scripts/build.sh"
 bin="$root/build/bin"
 out="${DEMO_OUTPUT:-$root/demo_output}"
 frames="${DEMO_FRAMES:-200}"
