@@ -2,6 +2,7 @@ add_library(lvio_core SHARED
   src/config.cpp
   src/diagnostics.cpp
   src/factor_graph.cpp
+  src/marginalization.cpp
   src/measurement.cpp
   src/params.cpp
   src/plugin_loader.cpp

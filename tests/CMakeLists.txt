@@ -35,6 +35,11 @@ add_dependencies(lvio_core_tests lvio_synthetic lvio_odometry lvio_position_prio
                  lvio_wrong_abi lvio_throws_on_configure lvio_misnamed lvio_no_entry)
 gtest_discover_tests(lvio_core_tests PROPERTIES TIMEOUT 120)
 
+# Schur-complement marginalization, on Ceres and Eigen alone.
+add_executable(lvio_marginalization_tests test_marginalization.cpp)
+target_link_libraries(lvio_marginalization_tests PRIVATE lvio::core lvio_test_support GTest::gtest_main)
+gtest_discover_tests(lvio_marginalization_tests PROPERTIES TIMEOUT 120)
+
 # An out-of-tree plugin built against the installed package and run through the installed fusion_host.
 add_test(NAME out_of_tree_plugin
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
