@@ -1,4 +1,7 @@
 find_package(benchmark REQUIRED)
 add_executable(bench_core bench_core.cpp)
-target_include_directories(bench_core PRIVATE ${PROJECT_SOURCE_DIR}/plugins/odometry/src)
 target_link_libraries(bench_core PRIVATE lvio::core benchmark::benchmark_main)
+add_executable(bench_pose_graph bench_pose_graph.cpp)
+target_link_libraries(bench_pose_graph PRIVATE lvio::core benchmark::benchmark_main)
+add_executable(bench_window bench_window.cpp)
+target_link_libraries(bench_window PRIVATE lvio::core benchmark::benchmark_main)

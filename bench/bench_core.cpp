@@ -3,8 +3,8 @@
 
 #include <deque>
 
+#include "lvio/relative_pose_factor.hpp"
 #include "lvio/scheduler.hpp"
-#include "relative_pose_factor.hpp"
 
 namespace {
 using namespace lvio;
@@ -37,7 +37,7 @@ void BM_LocalSolve(benchmark::State& state) {
     const auto id = g.add_keyframe(k);
     if (prev) {
       g.add_factor(
-          "odometry", std::shared_ptr<ceres::CostFunction>(odometry::RelativePoseFactor::create(step, 0.05, 0.005)),
+          "odometry", std::make_shared<RelativePoseFactor>(step, 0.05, 0.005),
           {VariableRef::keyframe(prev, StateBlock::Rotation), VariableRef::keyframe(prev, StateBlock::Position),
            VariableRef::keyframe(id, StateBlock::Rotation), VariableRef::keyframe(id, StateBlock::Position)});
     }

@@ -3,9 +3,15 @@ add_library(lvio_core SHARED
   src/diagnostics.cpp
   src/factor_graph.cpp
   src/marginalization.cpp
+  src/factor_graph_solve.cpp
+  src/window_departures.cpp
+  src/window_marginalization.cpp
+  src/global_optimizer.cpp
   src/measurement.cpp
   src/params.cpp
   src/plugin_loader.cpp
+  src/pose_graph.cpp
+  src/robust_loss.cpp
   src/scheduler.cpp
   src/stream_monitor.cpp
   src/system.cpp

@@ -119,8 +119,6 @@ TEST(FactorGraph, SlidingWindowFreesOnlyTheNewestKeyframes) {
       EXPECT_NEAR((p - Eigen::Vector3d(i, 1, 0)).norm(), 0.0, 1e-4);
     }
   }
-  g.solve_global();  // no global families: nothing to do
-  EXPECT_EQ(g.keyframe(ids[0])->position, Eigen::Vector3d::Zero());
 }
 
 TEST(FactorGraph, KeyframesNeverSolvedAreFreeEvenOutsideTheWindow) {
@@ -160,27 +158,6 @@ TEST(FactorGraph, AnchorHoldsTheFirstPose) {
   g.add_factor("gps", prior3({5, 5, 5}), {VariableRef::keyframe(a, StateBlock::Position)});
   g.solve_local();
   EXPECT_EQ(g.keyframe(a)->position, Eigen::Vector3d::Zero());
-}
-
-TEST(FactorGraph, GlobalSolveUsesOnlyGlobalFamilies) {
-  SolverSettings s;
-  s.window_size = 1;
-  s.anchor_first_keyframe = false;
-  FactorGraph g(s);
-  FamilyOptions global;
-  global.in_global = true;
-  global.in_local = false;
-  g.register_family("loop", global);
-  g.register_family("local_only", {});
-  const auto a = g.add_keyframe({});
-  g.add_keyframe({});
-  g.solve_local();  // both keyframes have been in a local solve; from now on only the newest is free
-  g.add_factor("loop", prior3({1, 2, 3}), {VariableRef::keyframe(a, StateBlock::Position)});
-  g.add_factor("local_only", prior3({9, 9, 9}), {VariableRef::keyframe(a, StateBlock::Position)});
-  EXPECT_FALSE(g.solve_local().ran);  // keyframe a is outside the one-keyframe window
-  const auto r = g.solve_global();
-  EXPECT_EQ(r.families.count("local_only"), 0u);
-  EXPECT_NEAR((g.keyframe(a)->position - Eigen::Vector3d(1, 2, 3)).norm(), 0.0, 1e-4);
 }
 
 TEST(FactorGraph, ConstantBlocksDoNotMove) {
@@ -230,6 +207,236 @@ TEST(FactorGraph, MisuseIsReportedClearly) {
   EXPECT_NE(what([&] { g.add_factor("p", prior1(0), {VariableRef::variable(99)}); }).find("unknown block"),
             std::string::npos);
   EXPECT_NE(what([&] { g.set_family_weight("p", -1); }).find(">= 0"), std::string::npos);
+}
+
+}  // namespace
+
+namespace {
+
+// r = (p_j - p_i - d) / sigma: a relative position factor between two keyframes.
+struct Step {
+  Eigen::Vector3d d;
+  double sigma;
+  template <class T>
+  bool operator()(const T* pi, const T* pj, T* r) const {
+    for (int k = 0; k < 3; ++k) r[k] = (pj[k] - pi[k] - T(d[k])) / T(sigma);
+    return true;
+  }
+};
+
+std::shared_ptr<ceres::CostFunction> step(const Eigen::Vector3d& d, double sigma = 1.0) {
+  return std::make_shared<ceres::AutoDiffCostFunction<Step, 3, 3, 3>>(new Step{d, sigma});
+}
+
+VariableRef pos(KeyframeId k) { return VariableRef::keyframe(k, StateBlock::Position); }
+
+TEST(FactorGraphWindow, FactorsBehindTheWindowAreFreed) {
+  SolverSettings s;
+  s.window_size = 5;
+  FactorGraph g(s);
+  g.register_family("local", {});
+  KeyframeId prev = 0;
+  for (int i = 0; i < 100; ++i) {
+    const KeyframeId k = g.add_keyframe({});
+    if (prev) g.add_factor("local", step({1, 0, 0}), {pos(prev), pos(k)});
+    g.add_factor("local", prior3(Eigen::Vector3d(i, 0, 0), 10.0), {pos(k)});
+    g.solve_local();
+    prev = k;
+  }
+  // The window's 5 keyframes: 5 priors and the 5 steps that reach them.
+  EXPECT_EQ(g.factor_count("local"), 10u);
+  EXPECT_EQ(g.factor_count(), 10u);
+  // A factor that arrives on keyframes no local solve frees again is not kept; removing it is harmless.
+  const FactorId late = g.add_factor("local", step({1, 0, 0}), {pos(1), pos(2)});
+  EXPECT_EQ(g.factor_count("local"), 10u);
+  g.remove_factor(late);
+  EXPECT_NEAR(g.keyframe(prev)->position.x(), 99.0, 1e-3);
+}
+
+TEST(FactorGraphWindow, TheSnapshotHoldsTheSolvedStatesAndEachFactorsCost) {
+  SolverSettings s;
+  s.window_size = 2;
+  s.anchor_first_keyframe = false;
+  s.function_tolerance = 1e-12;
+  FactorGraph g(s);
+  g.register_family("p", {});
+  const KeyframeId a = g.add_keyframe({});
+  const KeyframeId b = g.add_keyframe({});
+  const VariableId x = g.add_variable("x", {0.0});
+  const FactorId fa = g.add_factor("p", prior3({1, 0, 0}), {pos(a)});
+  const FactorId fb = g.add_factor("p", prior3({0, 2, 0}), {pos(b)});
+  const FactorId fx1 = g.add_factor("p", prior1(1.0), {VariableRef::variable(x)});
+  const FactorId fx2 = g.add_factor("p", prior1(3.0), {VariableRef::variable(x)});
+  const SolveReport r = g.solve_local();
+  ASSERT_TRUE(r.snapshot);
+  const GraphSnapshot& snap = *r.snapshot;
+  ASSERT_TRUE(snap.keyframe(a) && snap.keyframe(b));
+  EXPECT_EQ(snap.keyframe(b)->position, g.keyframe(b)->position);
+  EXPECT_NEAR(snap.keyframe(b)->position.y(), 2.0, 1e-4);
+  ASSERT_TRUE(snap.variable(x));
+  EXPECT_NEAR(snap.variable(x)->at(0), 2.0, 1e-4);
+  EXPECT_NEAR(*snap.cost(fa), 0.0, 1e-8);
+  EXPECT_NEAR(*snap.cost(fb), 0.0, 1e-8);
+  EXPECT_NEAR(*snap.cost(fx1), 0.5, 1e-4);  // ½·(2 - 1)²
+  EXPECT_NEAR(*snap.cost(fx2), 0.5, 1e-4);
+  // Later changes to the graph do not reach a snapshot already handed out.
+  g.set_variable_value(x, {7.0});
+  EXPECT_NEAR(snap.variable(x)->at(0), 2.0, 1e-4);
+  EXPECT_FALSE(snap.cost(12345).has_value());
+}
+
+TEST(FactorGraphWindow, EachKeyframeThatLeavesTheWindowDepartsOnceWithItsRelativePoseAndInformation) {
+  SolverSettings s;
+  s.window_size = 3;
+  FactorGraph g(s);
+  g.register_family("p", {});
+  const double sigma_step = 0.1, sigma_prior = 0.2;
+  std::vector<WindowDeparture> departures;
+  std::vector<KeyframeId> ids;
+  for (int i = 0; i < 12; ++i) {
+    KeyframeState st;
+    st.stamp = from_seconds(0.1 * i);
+    st.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(0.1 * i, Eigen::Vector3d::UnitZ()));
+    const KeyframeId k = g.add_keyframe(st);
+    // A rotation prior keeps every state observable; positions are tied by steps and priors.
+    g.add_factor("p", std::make_shared<ceres::AutoDiffCostFunction<RotationPrior, 3, 4>>(new RotationPrior{st.rotation}),
+                 {VariableRef::keyframe(k, StateBlock::Rotation)});
+    if (!ids.empty()) g.add_factor("p", step({1, 0, 0}, sigma_step), {pos(ids.back()), pos(k)});
+    g.add_factor("p", prior3(Eigen::Vector3d(i, 0, 0), sigma_prior), {pos(k)});
+    ids.push_back(k);
+    const SolveReport r = g.solve_local();
+    departures.insert(departures.end(), r.departures.begin(), r.departures.end());
+  }
+  // Keyframes 2..9 have left a window that now holds 10, 11, 12 (keyframe 1 has no predecessor).
+  ASSERT_EQ(departures.size(), 8u);
+  for (std::size_t n = 0; n < departures.size(); ++n) {
+    const WindowDeparture& d = departures[n];
+    EXPECT_EQ(d.from, ids[n]);
+    EXPECT_EQ(d.to, ids[n + 1]);
+    const Eigen::Isometry3d expected = g.keyframe(d.from)->pose().inverse() * g.keyframe(d.to)->pose();
+    EXPECT_TRUE(d.T_from_to.isApprox(expected, 1e-12));
+    EXPECT_TRUE(d.information_from_window) << "departure " << n;
+    // Its position was free against a fixed predecessor (step) and a prior, with the newer window keyframes
+    // between: the information lies between that of the prior and step alone and their sum with the newer ones.
+    const double info_xx = d.information(0, 0);  // e's first half: position in the predecessor's frame
+    EXPECT_GT(info_xx, 1 / (sigma_step * sigma_step));
+    EXPECT_LT(info_xx, 1 / (sigma_step * sigma_step) + 1 / (sigma_prior * sigma_prior) + 1 / (sigma_step * sigma_step));
+    EXPECT_TRUE(d.information.isApprox(d.information.transpose(), 1e-9));
+  }
+}
+
+TEST(FactorGraphWindow, ACorrectionMovesTheNewerKeyframesRigidlyWithTheNewestCorrected) {
+  FactorGraph g;
+  std::vector<KeyframeId> ids;
+  for (int i = 0; i < 4; ++i) {
+    KeyframeState st;
+    st.position = Eigen::Vector3d(i, 0, 0);
+    st.velocity = Eigen::Vector3d(1, 0, 0);
+    ids.push_back(g.add_keyframe(st));
+  }
+  Eigen::Isometry3d T1 = Eigen::Isometry3d::Identity();
+  T1.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T1.translation() = Eigen::Vector3d(1, 5, 0);
+  g.correct_keyframes({{ids[1], T1}});
+  EXPECT_EQ(g.keyframe(ids[0])->position, Eigen::Vector3d::Zero()) << "older keyframes keep their poses";
+  EXPECT_TRUE(g.keyframe(ids[1])->pose().isApprox(T1, 1e-12));
+  // Keyframes 2 and 3 were 1 and 2 m ahead along x; after a 90° turn they are ahead along y.
+  EXPECT_NEAR((g.keyframe(ids[3])->position - Eigen::Vector3d(1, 7, 0)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((g.keyframe(ids[3])->velocity - Eigen::Vector3d(0, 1, 0)).norm(), 0.0, 1e-12);
+  EXPECT_THROW(g.correct_keyframes({{999, T1}}), std::invalid_argument);
+}
+
+}  // namespace
+
+namespace {
+
+// A linear-Gaussian chain: positions tied by noisy steps and by noisy absolute priors. Solved with a 4-keyframe
+// window after every keyframe, the window's estimate must equal the batch solution of all factors when old
+// keyframes are marginalized, and need not when they are fixed.
+std::map<KeyframeId, Eigen::Vector3d> solve_chain(int window, OldKeyframes old, bool batch) {
+  SolverSettings s;
+  s.window_size = batch ? 1000 : window;
+  s.anchor_first_keyframe = false;
+  s.old_keyframes = old;
+  s.max_iterations = 100;
+  s.function_tolerance = 1e-16;
+  FactorGraph g(s);
+  g.register_family("p", {});
+  std::vector<KeyframeId> ids;
+  for (int i = 0; i < 20; ++i) {
+    const KeyframeId k = g.add_keyframe({});
+    const double wobble = 0.003 * std::sin(1.7 * i);
+    if (!ids.empty()) g.add_factor("p", step({0.01 + wobble, -wobble, 0.5 * wobble}, 0.001), {pos(ids.back()), pos(k)});
+    g.add_factor("p", prior3(Eigen::Vector3d(0.01 * i - wobble, wobble, 0), 0.01), {pos(k)});
+    ids.push_back(k);
+    if (!batch) g.solve_local();
+  }
+  g.solve_local();
+  std::map<KeyframeId, Eigen::Vector3d> out;
+  for (KeyframeId k : ids) out[k] = g.keyframe(k)->position;
+  return out;
+}
+
+TEST(FactorGraphWindow, MarginalizingOldKeyframesGivesTheBatchEstimateOnALinearGaussianChain) {
+  const auto batch = solve_chain(4, OldKeyframes::Fix, true);
+  const auto marginalized = solve_chain(4, OldKeyframes::Marginalize, false);
+  const auto fixed = solve_chain(4, OldKeyframes::Fix, false);
+  double worst_marginalized = 0, worst_fixed = 0;
+  for (KeyframeId k = 17; k <= 20; ++k) {  // the final window
+    worst_marginalized = std::max(worst_marginalized, (marginalized.at(k) - batch.at(k)).norm());
+    worst_fixed = std::max(worst_fixed, (fixed.at(k) - batch.at(k)).norm());
+  }
+  // The solver's own stopping rule, not the prior, limits the agreement (the prior alone is exact to 1e-9, see
+  // test_marginalization).
+  EXPECT_LT(worst_marginalized, 1e-8);
+  EXPECT_GT(worst_fixed, 1e-5) << "fixing old states loses information: the chain must be able to tell";
+}
+
+TEST(FactorGraphWindow, ThePriorReplacesTheFactorsItFoldsAndFollowsACorrection) {
+  SolverSettings s;
+  s.window_size = 3;  // the first keyframe is anchored: the prior carries that gauge into the window
+  s.old_keyframes = OldKeyframes::Marginalize;
+  s.function_tolerance = 1e-12;
+  FactorGraph g(s);
+  g.register_family("p", {});
+  FamilyOptions kept;
+  kept.marginalize = false;
+  g.register_family("kept", kept);
+  std::vector<KeyframeId> ids;
+  for (int i = 0; i < 8; ++i) {
+    const KeyframeId k = g.add_keyframe({});
+    if (!ids.empty()) {
+      g.add_factor("p", step({1, 0.1 * i, 0}, 0.1), {pos(ids.back()), pos(k)});
+      g.add_factor("kept", step({1, 0.1 * i, 0}, 0.2), {pos(ids.back()), pos(k)});
+    }
+    ids.push_back(k);
+    g.solve_local();
+  }
+  // Window 6, 7, 8: the "p" steps 6→7 and 7→8 remain, the older ones are in the prior; every "kept" step
+  // reaching the window stays, with its old end held fixed (5→6), and older ones are freed.
+  EXPECT_EQ(g.factor_count("p"), 2u);
+  EXPECT_EQ(g.factor_count("marginal_prior"), 1u);
+  EXPECT_EQ(g.factor_count("kept"), 3u);
+  const SolveReport before = g.solve_local();
+  ASSERT_TRUE(before.families.count("marginal_prior"));
+  std::map<KeyframeId, Eigen::Vector3d> was;
+  for (KeyframeId k : ids) was[k] = g.keyframe(k)->position;
+  // A correction moving the chain by a translation: the window follows, the prior with it, and a solve then
+  // finds nothing to change (these step factors are translation invariant).
+  Eigen::Isometry3d C = Eigen::Isometry3d::Identity();
+  C.translation() = Eigen::Vector3d(2, -1, 0.5);
+  std::map<KeyframeId, Eigen::Isometry3d> corrected;
+  for (int i = 0; i < 5; ++i) corrected[ids[i]] = C * g.keyframe(ids[i])->pose();
+  g.correct_keyframes(corrected);
+  const SolveReport after = g.solve_local();
+  EXPECT_NEAR(after.families.at("marginal_prior").mean_cost, before.families.at("marginal_prior").mean_cost, 1e-9);
+  for (KeyframeId k : ids)
+    EXPECT_NEAR((g.keyframe(k)->position - was[k] - C.translation()).norm(), 0.0, 1e-6) << "keyframe " << k;
+  // Setting a state the prior holds (keyframe 6's position, from the step 5→6) discards it.
+  KeyframeState st = *g.keyframe(ids[5]);
+  st.position.x() += 1;
+  g.set_keyframe_state(st);
+  EXPECT_EQ(g.factor_count("marginal_prior"), 0u);
 }
 
 }  // namespace

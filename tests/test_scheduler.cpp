@@ -303,8 +303,8 @@ TEST(Scheduler, SourcesLearnWhichChannelsNobodyReads) {
   EXPECT_EQ(source->skipped, 5);
 }
 
-// Makes a keyframe with a prior per message and, in the next callback, waits for its solve: what the stereo
-// tracker does so that threaded runs track against the optimized map.
+// Makes a keyframe with a prior per message, and checks in the next callback that the keyframe was solved and
+// that the solve's event came first: what the stereo tracker relies on to track against the optimized map.
 class SolveWaiter final : public Plugin {
  public:
   void configure(PluginContext& ctx, const Params&) override {
@@ -312,7 +312,7 @@ class SolveWaiter final : public Plugin {
     ctx.graph().register_family("prior", {});
     ctx.subscribe("a", [this](const Measurement& m) {
       if (last_) {
-        if (!ctx_->wait_for_local_solve(last_, 10.0)) ++timeouts;
+        if (events_through_ >= last_) ++event_before_next;
         // Solved means moved from the initial x = 0 onto the prior (to the solver's tolerance).
         if (std::abs(ctx_->graph().keyframe(last_)->position.x() - last_target_) < 1e-3 * last_target_)
           ++solved_before_next;
@@ -327,15 +327,19 @@ class SolveWaiter final : public Plugin {
           {VariableRef::keyframe(last_, StateBlock::Position)});
     });
   }
-  int timeouts = 0, solved_before_next = 0;
+  void on_optimized(const OptimizationEvent& ev) override {
+    if (!ev.global && !ev.report.free_keyframes.empty())
+      events_through_ = std::max(events_through_, ev.report.free_keyframes.back());
+  }
+  int solved_before_next = 0, event_before_next = 0;
 
  private:
   PluginContext* ctx_ = nullptr;
-  KeyframeId last_ = 0;
+  KeyframeId last_ = 0, events_through_ = 0;
   double last_target_ = 0;
 };
 
-TEST_P(SchedulerModes, ACreatorWaitingForItsKeyframesSolveSeesItSolved) {
+TEST_P(SchedulerModes, ACreatorsNextMeasurementComesAfterItsKeyframesSolve) {
   SolverSettings settings;
   settings.window_size = 3;
   settings.anchor_first_keyframe = false;
@@ -349,8 +353,8 @@ TEST_P(SchedulerModes, ACreatorWaitingForItsKeyframesSolveSeesItSolved) {
   // A second plugin whose keyframe event the solve must also wait for.
   sched.add_plugin("rec", std::make_shared<Recorder>(std::vector<std::string>{"a"}), {}, {});
   sched.run();
-  EXPECT_EQ(waiter->timeouts, 0);
   EXPECT_EQ(waiter->solved_before_next, 14) << "the creator's factor, added after add_keyframe, must be in the solve";
+  EXPECT_EQ(waiter->event_before_next, 14) << "the solve's event must reach the creator before its next measurement";
 }
 
 INSTANTIATE_TEST_SUITE_P(Modes, SchedulerModes, ::testing::Values(true, false),

@@ -61,7 +61,7 @@ TEST(SystemEndToEnd, DeterministicRunsAreBitIdentical) {
     ASSERT_EQ(a.trajectory[i].stamp, b.trajectory[i].stamp);
     ASSERT_EQ(
         0, std::memcmp(a.trajectory[i].pose.matrix().data(), b.trajectory[i].pose.matrix().data(), sizeof(double) * 16))
-        << "frame " << i;
+        << "frame " << i << "\n" << a.trajectory[i].pose.matrix() << "\n" << b.trajectory[i].pose.matrix() << "\nstamp " << a.trajectory[i].stamp;
   }
 }
 

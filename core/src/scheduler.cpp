@@ -14,6 +14,7 @@
 
 #include "lvio/params.hpp"
 #include "lvio/stream_monitor.hpp"
+#include "global_optimizer.hpp"
 #include "trajectory_recorder.hpp"
 
 namespace lvio {
@@ -108,6 +109,10 @@ struct Scheduler::Impl {
     std::deque<Task> queue;
     std::size_t queued_measurements = 0;
     std::optional<Timestamp> running_stamp;  // the measurement being handled
+    // A keyframe this plugin created whose solve it has not seen yet: until it has, only events reach it, so its
+    // next measurement meets the solved map. Touched only by the plugin's own thread.
+    KeyframeId awaiting = 0;
+    Clock::time_point awaiting_deadline{};
     std::mutex m;
     std::condition_variable cv, space;
     bool stop = false;
@@ -130,8 +135,8 @@ struct Scheduler::Impl {
       return core.spawn_worker(*this, wname, std::move(step));
     }
     FactorGraph& graph() override { return core.graph; }
+    PoseGraph& pose_graph() override { return core.poses; }
     KeyframeId add_keyframe(const KeyframeState& initial) override { return core.add_keyframe(*this, initial); }
-    bool wait_for_local_solve(KeyframeId id, double timeout_s) override { return core.wait_solved(id, timeout_s); }
     void report_frame_pose(Timestamp stamp, const Eigen::Isometry3d& T) override {
       core.recorder.report(name, stamp, T);
     }
@@ -145,7 +150,6 @@ struct Scheduler::Impl {
       core.dispatch(m, false, Clock::now());
     }
     Diagnostics& diagnostics() override { return diag; }
-    bool deterministic() const override { return core.settings.deterministic; }
     const ChannelCalibration& calibration(const std::string& ch) const override {
       auto it = core.calibration.channels.find(ch);
       if (it == core.calibration.channels.end())
@@ -172,6 +176,9 @@ struct Scheduler::Impl {
   };
 
   FactorGraph& graph;
+  std::unique_ptr<PoseGraph> own_poses;
+  PoseGraph& poses;
+  GlobalOptimizer global_optimizer;
   SchedulerSettings settings;
   TimingTable timings;
   WarningLog warnings;
@@ -197,11 +204,16 @@ struct Scheduler::Impl {
   std::condition_variable lag_cv;
   bool opt_stop = false;
   std::mutex solved_m;
-  std::condition_variable solved_cv;
   KeyframeId solved_through = 0;  // newest keyframe a finished local solve included
   std::thread local_thread, global_thread;
 
-  Impl(FactorGraph& g, SchedulerSettings s) : graph(g), settings(std::move(s)), recorder(g, settings.trajectory_from) {}
+  Impl(FactorGraph& g, SchedulerSettings s, PoseGraph* p)
+      : graph(g),
+        own_poses(p ? nullptr : std::make_unique<PoseGraph>()),
+        poses(p ? *p : *own_poses),
+        global_optimizer(graph, poses),
+        settings(std::move(s)),
+        recorder(g, settings.trajectory_from) {}
 
   bool threaded() const { return !settings.deterministic; }
 
@@ -270,21 +282,50 @@ struct Scheduler::Impl {
                   slot.name + ": plugin failed and is disabled for the rest of the run: " + what);
   }
 
-  void plugin_loop(Slot& slot) {
+  bool solved(KeyframeId id) {
+    std::lock_guard lock(solved_m);
+    return solved_through >= id;
+  }
+
+  // The next task for a slot, in order, except that a slot owed its keyframe's solve takes events first and its
+  // measurements only once the solve's event has run (or scheduler.solve_wait has passed). False: stop.
+  bool next_task(Slot& slot, Task& task) {
+    std::unique_lock lock(slot.m);
     for (;;) {
-      Task task;
-      {
-        std::unique_lock lock(slot.m);
-        slot.cv.wait(lock, [&] { return !slot.queue.empty() || slot.stop; });
-        if (slot.queue.empty()) return;
-        task = std::move(slot.queue.front());
-        slot.queue.pop_front();
-        if (task.measurement) {
-          --slot.queued_measurements;
-          slot.running_stamp = task.stamp;
-          slot.space.notify_all();
+      auto it = slot.queue.begin();
+      if (slot.awaiting) {
+        it = std::find_if(slot.queue.begin(), slot.queue.end(), [](const Task& t) { return !t.measurement; });
+        if (it == slot.queue.end()) {
+          const bool done = solved(slot.awaiting);  // its event, if any, was queued before this turned true
+          const bool late = Clock::now() >= slot.awaiting_deadline;
+          if (done || late || slot.stop) {
+            if (!done && late) slot.diag.count("solve_wait_timeouts");
+            slot.awaiting = 0;
+            continue;
+          }
+          slot.cv.wait_until(lock, slot.awaiting_deadline);
+          continue;
         }
       }
+      if (it == slot.queue.end()) {
+        if (slot.stop) return false;
+        slot.cv.wait(lock);
+        continue;
+      }
+      task = std::move(*it);
+      slot.queue.erase(it);
+      if (task.measurement) {
+        --slot.queued_measurements;
+        slot.running_stamp = task.stamp;
+        slot.space.notify_all();
+      }
+      return true;
+    }
+  }
+
+  void plugin_loop(Slot& slot) {
+    Task task;
+    while (next_task(slot, task)) {
       execute(slot, task);
       if (task.measurement) {
         {
@@ -372,7 +413,7 @@ struct Scheduler::Impl {
       return true;
     };
     std::unique_lock lock(lag_m);
-    while (!caught_up()) lag_cv.wait_for(lock, std::chrono::milliseconds(5));
+    lag_cv.wait(lock, caught_up);  // notified whenever a plugin finishes a measurement
   }
 
   // Queues m for every subscriber of its channel. Source measurements count against the queue capacity;
@@ -400,6 +441,11 @@ struct Scheduler::Impl {
   KeyframeId add_keyframe(Slot& creator, const KeyframeState& initial) {
     const KeyframeId id = graph.add_keyframe(initial);
     {
+      KeyframeState s = initial;
+      s.id = id;
+      global_optimizer.keyframe_added(id, s);
+    }
+    {
       std::lock_guard s(stats_mutex);
       ++stats.keyframes;
     }
@@ -413,6 +459,11 @@ struct Scheduler::Impl {
     };
     if (creator.task_thread.load() == std::this_thread::get_id()) {
       creator.after_task.push_back(one_done);
+      if (threaded()) {
+        creator.awaiting = id;
+        creator.awaiting_deadline =
+            Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(settings.solve_wait_s));
+      }
     } else {
       one_done();  // called from a worker: its factors are in already
     }
@@ -451,31 +502,33 @@ struct Scheduler::Impl {
     opt_cv.notify_all();
   }
 
-  bool wait_solved(KeyframeId id, double timeout_s) {
-    if (!threaded()) return true;
-    std::unique_lock lock(solved_m);
-    return solved_cv.wait_for(lock, std::chrono::duration<double>(timeout_s),
-                              [&] { return solved_through >= id; });
-  }
-
   void optimize(bool global) {
     const auto start = Clock::now();
-    SolveReport report = global ? graph.solve_global() : graph.solve_local();
-    if (!global && !report.free_keyframes.empty()) {
-      std::lock_guard lock(solved_m);
-      solved_through = std::max(solved_through, report.free_keyframes.back());
-      solved_cv.notify_all();
+    SolveReport report = global ? global_optimizer.solve() : graph.solve_local();
+    if (!global) global_optimizer.window_solved(report);
+    const KeyframeId through = global || report.free_keyframes.empty() ? 0 : report.free_keyframes.back();
+    if (report.ran) {
+      timings.record(global ? "core.global_optimization" : "core.local_optimization", ms_since(start));
+      {
+        std::lock_guard s(stats_mutex);
+        ++(global ? stats.global_solves : stats.local_solves);
+      }
+      OptimizationEvent ev{global, std::move(report)};
+      for (auto& s : slots) {
+        Slot* target = s.get();
+        post(*target, Task{[target, ev] { target->plugin->on_optimized(ev); }, {}, false, {}});
+      }
     }
-    if (!report.ran) return;
-    timings.record(global ? "core.global_optimization" : "core.local_optimization", ms_since(start));
-    {
-      std::lock_guard s(stats_mutex);
-      ++(global ? stats.global_solves : stats.local_solves);
-    }
-    OptimizationEvent ev{global, std::move(report)};
-    for (auto& s : slots) {
-      Slot* target = s.get();
-      post(*target, Task{[target, ev] { target->plugin->on_optimized(ev); }, {}, false, {}});
+    // After the events are queued: a slot that sees its keyframe solved finds the event in its queue.
+    if (through) {
+      {
+        std::lock_guard lock(solved_m);
+        solved_through = std::max(solved_through, through);
+      }
+      for (auto& s : slots) {
+        std::lock_guard lock(s->m);
+        s->cv.notify_all();
+      }
     }
   }
 
@@ -689,8 +742,8 @@ struct Scheduler::Impl {
   }
 };
 
-Scheduler::Scheduler(FactorGraph& graph, SchedulerSettings settings)
-    : impl_(std::make_unique<Impl>(graph, std::move(settings))) {
+Scheduler::Scheduler(FactorGraph& graph, SchedulerSettings settings, PoseGraph* poses)
+    : impl_(std::make_unique<Impl>(graph, std::move(settings), poses)) {
   if (impl_->settings.queue_capacity < 1) throw ConfigError("scheduler.queue_capacity must be >= 1");
   if (impl_->settings.rate < 0) throw ConfigError("scheduler rate must be >= 0");
 }

@@ -63,6 +63,10 @@ std::vector<ParamSpec> System::scheduler_specs() {
                       "as fast as possible (rate 0): a measurement waits until every plugin has handled those older "
                       "by this much (0: no bound)",
                       0),
+      ParamSpec::real("solve_wait", 1.0, "s",
+                      "threaded: a keyframe's creator gets its next measurement after that keyframe's solve, or after "
+                      "this long",
+                      0),
   };
 }
 
@@ -74,6 +78,9 @@ std::vector<ParamSpec> System::graph_specs() {
                       1e-12, 0.1),
       ParamSpec::integer("num_threads", 1, "", "Ceres threads per solve (1 in deterministic mode)", 1, 64),
       ParamSpec::boolean("anchor_first_keyframe", true, "hold the first keyframe's pose fixed (gauge)"),
+      ParamSpec::text("old_keyframes", "fix",
+                      "keyframes leaving the window: held fixed with their factors, or marginalized into a prior",
+                      {"fix", "marginalize"}),
   };
 }
 
@@ -83,7 +90,8 @@ std::vector<ParamSpec> System::family_specs() {
       ParamSpec::text("loss", "none", "robust kernel", {"none", "huber", "cauchy"}),
       ParamSpec::real("loss_scale", 1.0, "residual units", "robust kernel threshold", 1e-9),
       ParamSpec::boolean("local", true, "part of the sliding-window optimization"),
-      ParamSpec::boolean("global", false, "part of the global optimization"),
+      ParamSpec::boolean("marginalize", true,
+                         "old_keyframes: marginalize folds this family's factors on leaving keyframes into the prior"),
   };
 }
 
@@ -109,6 +117,7 @@ System::System(ConfigNode config, const SystemOptions& options) : config_(std::m
   ss.silence_timeout_s = sched.get_double("silence_timeout");
   ss.queue_capacity = static_cast<std::size_t>(sched.get_int("queue_capacity"));
   ss.max_lag_s = sched.get_double("max_lag");
+  ss.solve_wait_s = sched.get_double("solve_wait");
   ss.late_threshold_s = sched.get_double("late_threshold");
   ss.trajectory_from = out.get_string("trajectory_from");
 
@@ -118,9 +127,11 @@ System::System(ConfigNode config, const SystemOptions& options) : config_(std::m
   gs.function_tolerance = graph.get_double("function_tolerance");
   gs.num_threads = ss.deterministic ? 1 : static_cast<int>(graph.get_int("num_threads"));
   gs.anchor_first_keyframe = graph.get_bool("anchor_first_keyframe");
+  gs.old_keyframes = graph.get_string("old_keyframes") == "marginalize" ? OldKeyframes::Marginalize : OldKeyframes::Fix;
 
   graph_ = std::make_unique<FactorGraph>(gs);
-  scheduler_ = std::make_unique<Scheduler>(*graph_, ss);
+  pose_graph_ = std::make_unique<PoseGraph>();
+  scheduler_ = std::make_unique<Scheduler>(*graph_, ss, pose_graph_.get());
 
   // Sources.
   const ConfigNode* sources = config_.find("sources");
@@ -171,27 +182,32 @@ System::System(ConfigNode config, const SystemOptions& options) : config_(std::m
     }
   }
 
-  // Family overrides apply over what the plugins registered, field by field.
+  // Family overrides apply over what the plugins registered, field by field, in the window's graph and in the
+  // pose graph alike (a plugin registers a global family under the same name).
   if (const ConfigNode* gnode = config_.find("graph")) {
     if (const ConfigNode* families = gnode->find("families")) {
       if (!families->is_map()) throw ConfigError(families->where() + ": graph.families: expected a map");
       for (const auto& [family, node] : families->entries) {
         const std::string path = "graph.families." + family;
-        if (!graph_->has_family(family)) {
+        const bool local = graph_->has_family(family), global = pose_graph_->has_family(family);
+        if (!local && !global) {
           std::string known;
           for (const auto& f : graph_->family_names()) known += (known.empty() ? "" : ", ") + f;
           throw ConfigError(node.where() + ": " + path +
                             ": no plugin registers this family (registered: " + (known.empty() ? "none" : known) + ")");
         }
         const Params p = resolve_params(&node, family_specs(), path);
-        FamilyOptions o = graph_->family_options(family);
         auto given = [&](const char* k) { return node.is_map() && node.find(k); };
-        if (given("weight")) o.weight = p.get_double("weight");
-        if (given("loss")) o.loss = parse_loss(p.get_string("loss"));
-        if (given("loss_scale")) o.loss_scale = p.get_double("loss_scale");
-        if (given("local")) o.in_local = p.get_bool("local");
-        if (given("global")) o.in_global = p.get_bool("global");
-        graph_->set_family_options(family, o);
+        auto override = [&](FamilyOptions o) {
+          if (given("weight")) o.weight = p.get_double("weight");
+          if (given("loss")) o.loss = parse_loss(p.get_string("loss"));
+          if (given("loss_scale")) o.loss_scale = p.get_double("loss_scale");
+          if (given("local")) o.in_local = p.get_bool("local");
+          if (given("marginalize")) o.marginalize = p.get_bool("marginalize");
+          return o;
+        };
+        if (local) graph_->set_family_options(family, override(graph_->family_options(family)));
+        if (global) pose_graph_->set_family_options(family, override(pose_graph_->family_options(family)));
       }
     }
   }

@@ -3,7 +3,6 @@ target_link_libraries(lvio_odometry PRIVATE lvio::synthetic_messages)
 
 if(LVIO_BUILD_TESTS)
   add_executable(test_odometry_factor tests/test_relative_pose_factor.cpp)
-  target_include_directories(test_odometry_factor PRIVATE src)
   target_link_libraries(test_odometry_factor PRIVATE lvio::core GTest::gtest_main)
   gtest_discover_tests(test_odometry_factor)
 endif()

@@ -3,6 +3,7 @@
 // scheduler's optimizer threads call solve_*(). Every method is thread-safe.
 #include <ceres/ceres.h>
 
+#include <Eigen/Core>
 #include <functional>
 #include <map>
 #include <memory>
@@ -39,7 +40,10 @@ struct FamilyOptions {
   RobustLoss loss = RobustLoss::None;
   double loss_scale = 1.0;  // the robust kernel's threshold, in the residual's own units
   bool in_local = true;     // part of the sliding-window solve
-  bool in_global = false;   // part of the global pose-graph solve
+  // With graph.old_keyframes: marginalize, this family's factors on a keyframe leaving the window go into the
+  // marginal prior. False (landmark observations): they stay, with that keyframe held fixed, so the prior never
+  // fills in over landmarks and their plugin keeps owning them.
+  bool marginalize = true;
 };
 
 // Residual statistics of one family after a solve. Costs are ½‖r‖² before weight and loss; the chi² share is
@@ -52,6 +56,40 @@ struct FamilyStats {
   double chi2_share = 0;
 };
 
+// What a solve left: the states of every keyframe and variable it touched (free or held fixed) and the cost
+// ½‖r‖² (before weight and loss) of each of its factors, after the solve. Immutable: plugins read it on their own
+// threads while the graph goes on changing.
+struct GraphSnapshot {
+  std::map<KeyframeId, KeyframeState> keyframes;
+  std::map<VariableId, std::vector<double>> variables;
+  std::map<FactorId, double> costs;
+
+  const KeyframeState* keyframe(KeyframeId id) const {
+    auto it = keyframes.find(id);
+    return it == keyframes.end() ? nullptr : &it->second;
+  }
+  const std::vector<double>* variable(VariableId id) const {
+    auto it = variables.find(id);
+    return it == variables.end() ? nullptr : &it->second;
+  }
+  std::optional<double> cost(FactorId id) const {
+    auto it = costs.find(id);
+    if (it == costs.end()) return std::nullopt;
+    return it->second;
+  }
+};
+
+// A keyframe that has left the local window, as a constraint for the keyframe pose graph: its pose relative to
+// its predecessor, with the information the window gave it, that of the error e of lvio/relative_pose_factor.hpp
+// ([position in `from`'s frame; rotation], m and rad).
+struct WindowDeparture {
+  KeyframeId from = 0, to = 0;
+  Timestamp to_stamp = 0;
+  Eigen::Isometry3d T_from_to = Eigen::Isometry3d::Identity();
+  Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Identity();
+  bool information_from_window = false;  // false: the window could not give one, a weak default was used
+};
+
 struct SolveReport {
   bool ran = false;  // false when there was nothing to solve
   bool converged = false;
@@ -62,7 +100,13 @@ struct SolveReport {
   std::vector<KeyframeId> free_keyframes;
   std::map<std::string, FamilyStats> families;
   std::string message;
+  std::shared_ptr<const GraphSnapshot> snapshot;  // null when the solve did not run
+  std::vector<WindowDeparture> departures;        // keyframes this solve's window left behind, oldest first
 };
+
+// What happens to keyframes that leave the local window: held fixed, their factors to the window kept (Fix), or
+// folded into a linear prior on the window by the Schur complement (Marginalize).
+enum class OldKeyframes { Fix, Marginalize };
 
 struct SolverSettings {
   int window_size = 10;  // keyframes free in the local solve
@@ -70,6 +114,7 @@ struct SolverSettings {
   int num_threads = 1;
   bool anchor_first_keyframe = true;  // hold the first pose fixed so relative-only graphs have a gauge
   double function_tolerance = 1e-6;  // a solve stops when an iteration lowers the cost by less than this fraction
+  OldKeyframes old_keyframes = OldKeyframes::Fix;
 };
 
 class FactorGraph {
@@ -95,6 +140,9 @@ class FactorGraph {
   std::vector<KeyframeState> keyframes() const;  // in id order
   std::size_t keyframe_count() const;
   void set_keyframe_state(const KeyframeState& state);  // state.id selects the keyframe
+  // A global correction: the given keyframes take the given poses (their velocities turn with them), and every
+  // newer keyframe moves rigidly with the newest of them, so the window follows without a jump.
+  void correct_keyframes(const std::map<KeyframeId, Eigen::Isometry3d>& corrected);
 
   // Plugin-owned variables (landmarks, gravity, extrinsics). The manifold may be null (Euclidean).
   VariableId add_variable(const std::string& label, std::vector<double> initial,
@@ -113,18 +161,17 @@ class FactorGraph {
   std::size_t factor_count() const;
   std::size_t factor_count(const std::string& family) const;
 
-  // Local: the newest window_size keyframes (and any not yet solved) free, older ones their factors touch held
-  // fixed.
+  // The newest window_size keyframes (and any not yet solved) free, older ones their factors touch held fixed or
+  // marginalized (SolverSettings::old_keyframes). Global work is the keyframe pose graph's (lvio/pose_graph.hpp).
   SolveReport solve_local();
-  // Global: every keyframe, only families with in_global set.
-  SolveReport solve_global();
   SolveReport last_report() const;
+  // Every keyframe and variable as they are now (no factor costs): what a global correction's event carries.
+  std::shared_ptr<const GraphSnapshot> snapshot() const;
 
   const SolverSettings& settings() const { return settings_; }
 
  private:
   struct Impl;
-  SolveReport solve(bool global);
   SolverSettings settings_;
   std::unique_ptr<Impl> impl_;
 };

@@ -15,10 +15,11 @@
 #include "lvio/factor_graph.hpp"
 #include "lvio/measurement.hpp"
 #include "lvio/params.hpp"
+#include "lvio/pose_graph.hpp"
 
 namespace lvio {
 
-inline constexpr std::uint32_t kAbiVersion = 2;
+inline constexpr std::uint32_t kAbiVersion = 3;
 
 enum class PluginKind : std::uint32_t { Plugin = 1, Source = 2 };
 const char* plugin_kind_name(PluginKind k);
@@ -44,6 +45,8 @@ struct KeyframeEvent {
   std::string created_by;
 };
 
+// After a solve: its report, with the immutable snapshot of the states and factor costs it left. Plugins read
+// their states and residuals from `report.snapshot`, not from the graph, which may already have moved on.
 struct OptimizationEvent {
   bool global = false;
   SolveReport report;
@@ -68,13 +71,14 @@ class PluginContext {
   virtual std::function<void()> spawn_worker(const std::string& name, std::function<bool()> step) = 0;
 
   virtual FactorGraph& graph() = 0;
+  // The keyframe pose graph, for global factors (GPS positions, loops) on any keyframe: its nodes are the
+  // keyframes, and request_global_optimization() solves it and moves the window with the solution.
+  virtual PoseGraph& pose_graph() = 0;
   // Adds a keyframe to the graph, tells every plugin, then triggers the local optimization once every other
-  // plugin has handled the event (the creator adds its own factors right after this returns).
+  // plugin has handled the event (the creator adds its own factors right after this returns). The creator's next
+  // measurement comes after the optimization event of a solve that included the keyframe, in every run mode, so
+  // a tracker always tracks against its keyframe's solved map (threaded runs wait at most scheduler.solve_wait).
   virtual KeyframeId add_keyframe(const KeyframeState& initial) = 0;
-  // Blocks until a local solve that included keyframe `id` has finished, or `timeout_s` passed (returns false).
-  // A tracker calls it before using the map again, so a threaded run tracks against optimized landmarks as a
-  // deterministic run does. Solves run between callbacks in deterministic mode: there it returns at once.
-  virtual bool wait_for_local_solve(KeyframeId id, double timeout_s) = 0;
   // One output pose per processed frame; stored relative to the newest keyframe so it follows later corrections.
   virtual void report_frame_pose(Timestamp stamp, const Eigen::Isometry3d& T_world_body) = 0;
   virtual void request_global_optimization() = 0;
@@ -86,7 +90,6 @@ class PluginContext {
   // channels. Delivery is queued like any measurement, after the current callback returns.
   virtual void publish(MeasurementPtr m) = 0;
   virtual Diagnostics& diagnostics() = 0;
-  virtual bool deterministic() const = 0;
   // The calibration the sources reported for a channel; throws std::out_of_range naming the channel if none did.
   virtual const ChannelCalibration& calibration(const std::string& channel) const = 0;
   virtual const std::string& body_frame() const = 0;

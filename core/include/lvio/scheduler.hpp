@@ -12,6 +12,7 @@
 #include "lvio/diagnostics.hpp"
 #include "lvio/factor_graph.hpp"
 #include "lvio/plugin.hpp"
+#include "lvio/pose_graph.hpp"
 
 namespace lvio {
 
@@ -23,6 +24,7 @@ struct SchedulerSettings {
   double late_threshold_s = 0.1;    // a measurement handled this long after its playback time counts as late
   std::string trajectory_from;      // plugin whose frame poses form the trajectory; empty = first that reports
   double max_lag_s = 0.3;           // as fast as possible: no plugin runs more than this far ahead of another (0: off)
+  double solve_wait_s = 1.0;        // threaded: how long a keyframe's creator waits for its solve before going on
 };
 
 struct RunStats {
@@ -42,7 +44,8 @@ struct RunStats {
 
 class Scheduler {
  public:
-  Scheduler(FactorGraph& graph, SchedulerSettings settings);
+  // The keyframe pose graph is `poses`, or one of the scheduler's own when none is given.
+  Scheduler(FactorGraph& graph, SchedulerSettings settings, PoseGraph* poses = nullptr);
   ~Scheduler();
   Scheduler(const Scheduler&) = delete;
   Scheduler& operator=(const Scheduler&) = delete;

@@ -27,6 +27,7 @@ class System {
 
   Scheduler& scheduler() { return *scheduler_; }
   FactorGraph& graph() { return *graph_; }
+  PoseGraph& pose_graph() { return *pose_graph_; }
   const ConfigNode& config() const { return config_; }
   std::string config_digest() const { return fnv1a_hex(canonical_text(config_)); }
   const PluginLoader& loader() const { return *loader_; }
@@ -39,6 +40,7 @@ class System {
   ConfigNode config_;
   std::unique_ptr<PluginLoader> loader_;
   std::unique_ptr<FactorGraph> graph_;
+  std::unique_ptr<PoseGraph> pose_graph_;
   std::unique_ptr<Scheduler> scheduler_;
 };
 

@@ -67,8 +67,8 @@ class GpsPlugin final : public Plugin {
     FamilyOptions family;
     family.loss = RobustLoss::Huber;
     family.loss_scale = 3.0;
-    family.in_global = true;
-    ctx.graph().register_family("gps", family);
+    ctx.graph().register_family("gps", family);       // the sliding window
+    ctx.pose_graph().register_family("gps", family);  // every keyframe, in global optimizations
     // Without an anchored first keyframe nothing else fixes the world frame, so it is ENU itself.
     world_is_enu_ = !ctx.graph().settings().anchor_first_keyframe;
     ctx.subscribe(ctx.channel("gnss"), [this](const Measurement& m) { on_fix(m); });
@@ -130,8 +130,10 @@ class GpsPlugin final : public Plugin {
   void use(const Match& m) {
     if (!alignment_) {
       alignment_ = ctx_->graph().add_variable("gps.T_enu_world", {0, 0, 0, 0});
+      global_alignment_ = ctx_->pose_graph().add_variable("gps.T_enu_world", {0, 0, 0, 0});
       if (world_is_enu_) {
         ctx_->graph().set_constant(VariableRef::variable(*alignment_), true);
+        ctx_->pose_graph().set_variable_fixed(*global_alignment_, true);
         aligned_ = true;
       }
     }
@@ -159,6 +161,7 @@ class GpsPlugin final : public Plugin {
     const double yaw = std::atan2(de.y(), de.x()) - std::atan2(dw.y(), dw.x());
     const Eigen::Vector3d t = waiting_.front().fix.enu - Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * a->position;
     ctx_->graph().set_variable_value(*alignment_, {yaw, t.x(), t.y(), t.z()});
+    ctx_->pose_graph().set_variable_value(*global_alignment_, {yaw, t.x(), t.y(), t.z()});
     aligned_ = true;
     ctx_->diagnostics().count("aligned");
   }
@@ -193,9 +196,19 @@ class GpsPlugin final : public Plugin {
   }
 
   void add(const Match& m) {
-    ctx_->graph().add_factor("gps", std::shared_ptr<ceres::CostFunction>(GpsPositionFactor::create(m.fix.enu, m.fix.cov, m.dt)),
+    const std::shared_ptr<ceres::CostFunction> cost(GpsPositionFactor::create(m.fix.enu, m.fix.cov, m.dt));
+    ctx_->graph().add_factor("gps", cost,
                              {VariableRef::keyframe(m.keyframe, StateBlock::Position),
                               VariableRef::keyframe(m.keyframe, StateBlock::Velocity), VariableRef::variable(*alignment_)});
+    // The pose graph has no velocities: the lever from the keyframe to the fix uses the window's, held fixed.
+    if (const auto kf = ctx_->graph().keyframe(m.keyframe)) {
+      PoseGraph& pg = ctx_->pose_graph();
+      const VariableId v = pg.add_variable("gps.velocity", {kf->velocity.x(), kf->velocity.y(), kf->velocity.z()});
+      pg.set_variable_fixed(v, true);
+      pg.add_factor("gps", cost,
+                    {VariableRef::keyframe(m.keyframe, StateBlock::Position), VariableRef::variable(v),
+                     VariableRef::variable(*global_alignment_)});
+    }
     ctx_->diagnostics().count("accepted");
     last_accepted_ = m.fix.stamp;
     if (++accepted_ % global_every_ == 0) ctx_->request_global_optimization();
@@ -210,7 +223,7 @@ class GpsPlugin final : public Plugin {
   bool world_is_enu_ = false, aligned_ = false;
   std::optional<GeographicLib::LocalCartesian> origin_;
   std::optional<SpikeFilter> spikes_;
-  std::optional<VariableId> alignment_;
+  std::optional<VariableId> alignment_, global_alignment_;  // in the window's graph, in the pose graph
   std::deque<KeyframeEvent> keyframes_;
   std::deque<Fix> pending_;
   std::vector<Match> waiting_;

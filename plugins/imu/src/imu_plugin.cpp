@@ -105,11 +105,11 @@ class ImuPlugin final : public Plugin {
   }
 
   void on_optimized(const OptimizationEvent& ev) override {
-    if (!initialized_ || ev.global) return;
+    if (!initialized_ || ev.global || !ev.report.snapshot) return;
     ScopedTimer timer(ctx_->diagnostics(), "repropagate");
     for (auto& rec : factors_) {
-      const auto kf = ctx_->graph().keyframe(rec.link.i);
-      if (!kf) continue;
+      const KeyframeState* kf = ev.report.snapshot->keyframe(rec.link.i);
+      if (!kf) continue;  // not in this solve: its biases did not move
       const Preintegration& pre = *rec.link.pre;
       if ((kf->accel_bias - pre.linearized_ba()).norm() <= reprop_ba_ &&
           (kf->gyro_bias - pre.linearized_bg()).norm() <= reprop_bg_)

@@ -41,7 +41,6 @@ class MotionModelPlugin final : public Plugin {
     backward_sigma_ = p.get_double("backward_sigma");
     report_frames_ = p.get_bool("report_frames");
     FamilyOptions family;
-    family.in_global = true;
     ctx.graph().register_family("motion", family);
     ctx.graph().register_family("nonholonomic", family);
     ctx.subscribe(ctx.channel("clock"), [this](const Measurement& m) { on_clock(m.stamp); });

@@ -3,8 +3,8 @@
 #include <cmath>
 
 #include "lvio/plugin.hpp"
+#include "lvio/relative_pose_factor.hpp"
 #include "lvio/synthetic/messages.hpp"
-#include "relative_pose_factor.hpp"
 
 namespace lvio::odometry {
 namespace {
@@ -27,7 +27,6 @@ class OdometryPlugin final : public Plugin {
     keyframe_distance_ = p.get_double("keyframe_distance");
     keyframe_interval_ = from_seconds(p.get_double("keyframe_interval"));
     FamilyOptions family;
-    family.in_global = true;
     ctx.graph().register_family("odometry", family);
     ctx.subscribe(ctx.channel("odom"), [this](const Measurement& m) { on_odometry(m); });
   }
@@ -60,8 +59,7 @@ class OdometryPlugin final : public Plugin {
       s.stamp = m.stamp;
       s.set_pose(T_world);
       const KeyframeId id = ctx_->add_keyframe(s);
-      std::shared_ptr<ceres::CostFunction> cost(
-          RelativePoseFactor::create(since_keyframe_, std::sqrt(var_t_), std::sqrt(var_r_)));
+      auto cost = std::make_shared<RelativePoseFactor>(since_keyframe_, std::sqrt(var_t_), std::sqrt(var_r_));
       ctx_->graph().add_factor(
           "odometry", cost,
           {VariableRef::keyframe(last_keyframe_, StateBlock::Rotation),

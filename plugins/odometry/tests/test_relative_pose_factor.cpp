@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "relative_pose_factor.hpp"
+#include "lvio/relative_pose_factor.hpp"
 
 namespace {
 
@@ -24,16 +24,16 @@ std::vector<double> evaluate(const ceres::CostFunction& f, const Eigen::Isometry
 TEST(RelativePoseFactor, ZeroAtTheMeasuredMotion) {
   const auto Ti = make_pose(0.3, 0.1, {1, 2, 3});
   const auto Tij = make_pose(-0.2, 0.05, {2.0, -0.5, 0.1});
-  std::unique_ptr<ceres::CostFunction> f(lvio::odometry::RelativePoseFactor::create(Tij, 0.1, 0.01));
-  for (double r : evaluate(*f, Ti, Ti * Tij)) EXPECT_NEAR(r, 0.0, 1e-12);
+  const lvio::RelativePoseFactor f(Tij, 0.1, 0.01);
+  for (double r : evaluate(f, Ti, Ti * Tij)) EXPECT_NEAR(r, 0.0, 1e-12);
 }
 
 TEST(RelativePoseFactor, ResidualScalesWithSigma) {
   const auto Ti = make_pose(0.0, 0.0, {0, 0, 0});
   const auto Tij = make_pose(0.0, 0.0, {1, 0, 0});
-  std::unique_ptr<ceres::CostFunction> f(lvio::odometry::RelativePoseFactor::create(Tij, 0.5, 0.01));
+  const lvio::RelativePoseFactor f(Tij, 0.5, 0.01);
   // 0.1 m too far along x is 0.2 sigmas; a 0.02 rad yaw error is 2 sigmas on z.
-  const auto r = evaluate(*f, Ti, make_pose(0.02, 0.0, {1.1, 0, 0}));
+  const auto r = evaluate(f, Ti, make_pose(0.02, 0.0, {1.1, 0, 0}));
   EXPECT_NEAR(r[0], 0.2, 1e-9);
   EXPECT_NEAR(r[5], 2.0, 1e-3);
 }

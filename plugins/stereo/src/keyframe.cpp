@@ -90,11 +90,11 @@ void StereoOdometry::observe(Landmark& l, KeyframeId kf, const cv::Point2f& pixe
   const Eigen::Vector2d measured = rig_.left.ideal_pixel(rig_.left.unproject({pixel.x, pixel.y}));
   auto left = std::make_shared<ReprojectionFactor>(l.bearing, measured, rig_.left.k(), rig_.T_body_left,
                                                    rig_.T_body_left, o_.sigma_px);
-  l.observations.push_back({kf, g.add_factor("visual", left, refs), left, false});
+  l.observations.push_back({kf, g.add_factor("visual", left, refs), false});
   if (stereo && o_.right_factors) {
     auto right = std::make_shared<ReprojectionFactor>(l.bearing, stereo->right_pixel, rig_.right.k(),
                                                       rig_.T_body_left, rig_.T_body_right(), o_.sigma_px);
-    l.observations.push_back({kf, g.add_factor("visual", right, refs), right, false});
+    l.observations.push_back({kf, g.add_factor("visual", right, refs), false});
   }
   l.last_keyframe = kf;
   l.last_pixel = pixel;
@@ -113,7 +113,7 @@ void StereoOdometry::add_landmark(KeyframeId kf, const Eigen::Isometry3d& T_worl
   l.variable = g.add_variable("stereo.inverse_depth", {l.inverse_depth});
   auto cost = std::make_shared<HostStereoFactor>(l.bearing, p.match.right_pixel, rig_.right.k(),
                                                  rig_.T_left_right.inverse(), o_.sigma_px);
-  l.observations.push_back({kf, g.add_factor("visual", cost, {VariableRef::variable(l.variable)}), cost, true});
+  l.observations.push_back({kf, g.add_factor("visual", cost, {VariableRef::variable(l.variable)}), true});
   tracks_.push_back({map_.add(std::move(l)), p.pixel});
 }
 
@@ -153,7 +153,6 @@ bool StereoOdometry::make_keyframe(Timestamp stamp, const Eigen::Isometry3d& T_w
 
   auto& g = ctx_.graph();
   const KeyframeId kf = ctx_.add_keyframe(initial_state(stamp, T_world_body));
-  awaiting_solve_ = kf;
   // A restart with nothing to tie it to the earlier keyframes (no IMU prediction) would leave the new segment
   // free to float; holding its first keyframe fixes that gauge at the predicted pose.
   if (restart && !predictor_active_ && !keyframes_.empty()) {

@@ -1,7 +1,6 @@
 #pragma once
 // The local map: landmarks as inverse depth along a bearing in their host keyframe's left camera, the factors
 // that observe them, and the descriptor used to re-find them when KLT has lost them.
-#include <ceres/cost_function.h>
 
 #include <Eigen/Geometry>
 #include <map>
@@ -19,7 +18,6 @@ using LandmarkId = std::uint64_t;
 struct Observation {
   KeyframeId keyframe = 0;
   FactorId factor = 0;
-  std::shared_ptr<ceres::CostFunction> cost;
   bool host_stereo = false;  // the host's own right camera: a factor on the inverse depth only
 };
 

@@ -90,22 +90,7 @@ void StereoOdometry::lose_tracking(Timestamp stamp, const char* why) {
   initialized_ = false;
 }
 
-// In a threaded run the solve of the last keyframe runs while frames keep coming; tracking them against the
-// unoptimized map and refreshing it frames later made threaded runs several times less accurate than
-// deterministic ones (KITTI error 7.2 % against 0.73 % on the simulated drive). Waiting here keeps the two modes
-// alike; the solver still runs in parallel with image decoding and the other plugins.
-void StereoOdometry::sync_with_solver() {
-  if (!awaiting_solve_) return;
-  const KeyframeId kf = awaiting_solve_;
-  awaiting_solve_ = 0;
-  if (ctx_.deterministic() || o_.solve_wait_s <= 0) return;  // deterministic: solved and refreshed already
-  ScopedTimer t(ctx_.diagnostics(), "solve_wait");
-  if (!ctx_.wait_for_local_solve(kf, o_.solve_wait_s)) ctx_.diagnostics().count("solve_wait_timeouts");
-  on_optimized();
-}
-
 void StereoOdometry::on_frame(Timestamp stamp, const cv::Mat& left, const cv::Mat& right) {
-  sync_with_solver();
   ScopedTimer total(ctx_.diagnostics(), "frame");
   ctx_.diagnostics().count("frames");
   Pyramid pyramid = klt_.pyramid(left);

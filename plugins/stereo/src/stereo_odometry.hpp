@@ -31,7 +31,6 @@ struct OdometryOptions {
   double refind_ratio = 0.8;
   double max_residual_px = 3.0;      // px, observations worse than this after a solve are dropped
   bool right_factors = true;         // right-camera factors at observing keyframes
-  double solve_wait_s = 1.0;         // s, threaded runs: wait this long for a keyframe's solve (0: never)
   int grid_rows = 4, grid_cols = 12;
 };
 
@@ -39,7 +38,7 @@ class StereoOdometry {
  public:
   StereoOdometry(PluginContext& ctx, const StereoRig& rig, OdometryOptions o);
   void on_frame(Timestamp stamp, const cv::Mat& left, const cv::Mat& right);
-  void on_optimized();
+  void on_optimized(const GraphSnapshot& solved);
 
   // For tests and diagnostics.
   std::size_t tracked() const { return tracks_.size(); }
@@ -68,7 +67,6 @@ class StereoOdometry {
   std::optional<Eigen::Isometry3d> verify(const Eigen::Isometry3d& T_world_body_pred);
   void remember(Timestamp stamp, const Eigen::Isometry3d& T_world_body);
   void lose_tracking(Timestamp stamp, const char* why);
-  void sync_with_solver();
 
   // keyframe.cpp: new keyframes and their factors.
   bool make_keyframe(Timestamp stamp, const Eigen::Isometry3d& T_world_body, const Pyramid& left_pyr,
@@ -83,8 +81,8 @@ class StereoOdometry {
 
   // window.cpp: keeping the graph bounded and the map in step with it.
   void prune();
-  void refresh_from_graph();
-  void reject_outliers();
+  void refresh_from(const GraphSnapshot& solved);
+  void reject_outliers(const GraphSnapshot& solved);
   void remove_landmark(LandmarkId id);
   void drop_dead_tracks();
 
@@ -105,7 +103,6 @@ class StereoOdometry {
   bool initialized_ = false;
   bool predictor_active_ = false;  // another plugin (the IMU) predicted this frame's pose
   int last_inliers_ = 0;
-  KeyframeId awaiting_solve_ = 0;  // the newest keyframe, until the map has been refreshed from its solve
 };
 
 }  // namespace lvio::stereo

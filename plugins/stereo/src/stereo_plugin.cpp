@@ -42,8 +42,6 @@ PluginSpec StereoPlugin::spec() {
       P::integer("pnp_iterations", 100, "iterations", "PnP RANSAC iterations", 1, 100000),
       P::real("max_residual", 3.0, "px", "observations with a larger residual after a solve are dropped", 0.1, 1000),
       P::boolean("right_factors", true, "right-camera factors at every observing keyframe, not only the host"),
-      P::real("solve_wait", 1.0, "s",
-              "threaded runs: longest wait for a keyframe's local solve before tracking on (0: never wait)", 0, 60),
       P::integer("grid_rows", 4, "cells", "rows of the published feature grid", 1, 256),
       P::integer("grid_cols", 12, "cells", "columns of the published feature grid", 1, 256),
       P::integer("threads", 1, "threads", "OpenCV threads (the core already runs one thread per plugin)", 1, 64),
@@ -71,7 +69,6 @@ OdometryOptions options_from(const Params& p) {
   o.pnp.refine_threshold = p.get_double("pnp_refine");
   o.max_residual_px = p.get_double("max_residual");
   o.right_factors = p.get_bool("right_factors");
-  o.solve_wait_s = p.get_double("solve_wait");
   o.grid_rows = i("grid_rows");
   o.grid_cols = i("grid_cols");
   return o;
@@ -85,6 +82,7 @@ void StereoPlugin::configure(PluginContext& ctx, const Params& params) {
   family.loss = RobustLoss::Huber;
   // The residual is in units of sigma, so the kernel's threshold is the pixel threshold over sigma.
   family.loss_scale = params.get_double("huber") / params.get_double("sigma");
+  family.marginalize = false;  // the landmarks stay the plugin's: their old hosts are held fixed instead
   ctx.graph().register_family("visual", family);
   odometry_ = std::make_unique<StereoOdometry>(ctx, rig_, options_from(params));
   ctx.subscribe(ctx.channel("stereo"), [this](const Measurement& m) { on_images(m); });
@@ -104,7 +102,7 @@ void StereoPlugin::on_images(const Measurement& m) {
 }
 
 void StereoPlugin::on_optimized(const OptimizationEvent& ev) {
-  if (ev.report.ran) odometry_->on_optimized();
+  if (ev.report.snapshot) odometry_->on_optimized(*ev.report.snapshot);
 }
 
 }  // namespace lvio::stereo

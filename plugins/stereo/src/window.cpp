@@ -36,82 +36,46 @@ void StereoOdometry::prune() {
   for (LandmarkId id : gone) remove_landmark(id);
 }
 
-void StereoOdometry::refresh_from_graph() {
-  auto& g = ctx_.graph();
-  std::unordered_map<KeyframeId, Eigen::Isometry3d> poses;
-  auto pose_of = [&](KeyframeId id) -> const Eigen::Isometry3d* {
-    auto it = poses.find(id);
-    if (it == poses.end()) {
-      const auto kf = g.keyframe(id);
-      if (!kf) return nullptr;
-      it = poses.emplace(id, kf->pose()).first;
-    }
-    return &it->second;
-  };
+void StereoOdometry::refresh_from(const GraphSnapshot& solved) {
   std::vector<LandmarkId> gone;
   const double min_inverse_depth = 1.0 / (2 * stereo_.max_depth());
   for (auto& [id, l] : map_.all()) {
-    const auto value = g.variable_value(l.variable);
-    const Eigen::Isometry3d* host = pose_of(l.host);
+    const std::vector<double>* value = solved.variable(l.variable);
+    const KeyframeState* host = solved.keyframe(l.host);
+    if (!value || !host) continue;  // not in this solve: unchanged
     // A landmark the solver pushed behind the camera or to infinity has lost its depth information.
-    if (!value || !host || (*value)[0] < min_inverse_depth) {
+    if ((*value)[0] < min_inverse_depth) {
       gone.push_back(id);
       continue;
     }
     l.inverse_depth = (*value)[0];
-    l.world = LandmarkMap::world_point(l, *host, rig_.T_body_left);
+    l.world = LandmarkMap::world_point(l, host->pose(), rig_.T_body_left);
   }
   for (LandmarkId id : gone) remove_landmark(id);
   // Frames since the newest keyframe were tracked against its old estimate; move them with it so the constant
   // velocity prediction does not see a jump.
   if (!keyframes_.empty()) {
-    if (const Eigen::Isometry3d* newest = pose_of(keyframes_.back())) {
-      const Eigen::Isometry3d correction = *newest * last_keyframe_pose_.inverse();
+    if (const KeyframeState* newest = solved.keyframe(keyframes_.back())) {
+      const Eigen::Isometry3d correction = newest->pose() * last_keyframe_pose_.inverse();
       for (FramePose& f : frames_) f.T_world_body = correction * f.T_world_body;
-      last_keyframe_pose_ = *newest;
+      last_keyframe_pose_ = newest->pose();
     }
   }
 }
 
-void StereoOdometry::reject_outliers() {
+// Judged on the costs the solve left (½‖r‖², r in units of sigma_px); a factor the solve did not include (added
+// while it ran) waits for the next one.
+void StereoOdometry::reject_outliers(const GraphSnapshot& solved) {
   auto& g = ctx_.graph();
-  std::unordered_map<KeyframeId, KeyframeState> states;
-  auto state_of = [&](KeyframeId id) -> const KeyframeState* {
-    auto it = states.find(id);
-    if (it == states.end()) {
-      const auto kf = g.keyframe(id);
-      if (!kf) return nullptr;
-      it = states.emplace(id, *kf).first;
-    }
-    return &it->second;
-  };
   const std::unordered_set<KeyframeId> window(keyframes_.begin(), keyframes_.end());
   const KeyframeId newest = keyframes_.empty() ? 0 : keyframes_.back();
   const double max_r2 = (o_.max_residual_px / o_.sigma_px) * (o_.max_residual_px / o_.sigma_px);
   std::vector<LandmarkId> gone;
   std::unordered_set<LandmarkId> untrack;
   for (auto& [id, l] : map_.all()) {
-    const KeyframeState* host = state_of(l.host);
-    if (!host) continue;
-    const double q_h[4] = {host->rotation.x(), host->rotation.y(), host->rotation.z(), host->rotation.w()};
-    const double rho = l.inverse_depth;
     for (auto it = l.observations.begin(); it != l.observations.end();) {
-      if (!window.count(it->keyframe)) {
-        ++it;
-        continue;
-      }
-      double r[2] = {0, 0};
-      bool ok = false;
-      if (it->host_stereo) {
-        const double* params[] = {&rho};
-        ok = it->cost->Evaluate(params, r, nullptr);
-      } else if (const KeyframeState* target = state_of(it->keyframe)) {
-        const double q_t[4] = {target->rotation.x(), target->rotation.y(), target->rotation.z(),
-                               target->rotation.w()};
-        const double* params[] = {q_h, host->position.data(), q_t, target->position.data(), &rho};
-        ok = it->cost->Evaluate(params, r, nullptr);
-      }
-      if (ok && r[0] * r[0] + r[1] * r[1] <= max_r2) {
+      const std::optional<double> cost = window.count(it->keyframe) ? solved.cost(it->factor) : std::nullopt;
+      if (!cost || 2 * *cost <= max_r2) {
         ++it;
         continue;
       }
@@ -135,10 +99,10 @@ void StereoOdometry::reject_outliers() {
   drop_dead_tracks();
 }
 
-void StereoOdometry::on_optimized() {
+void StereoOdometry::on_optimized(const GraphSnapshot& solved) {
   ScopedTimer t(ctx_.diagnostics(), "after_solve");
-  refresh_from_graph();
-  reject_outliers();
+  refresh_from(solved);
+  reject_outliers(solved);
 }
 
 }  // namespace lvio::stereo

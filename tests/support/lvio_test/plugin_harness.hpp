@@ -34,6 +34,7 @@ class PluginHarness : public PluginContext {
   // A keyframe made by another plugin: the plugin hears of it, then the window is solved.
   KeyframeId add_foreign_keyframe(const KeyframeState& initial, const std::string& creator = "other") {
     const KeyframeId id = graph_.add_keyframe(initial);
+    poses_.add_node(id, initial.stamp, initial.pose());
     plugin_.on_keyframe({id, initial.stamp, creator});
     pending_solve_ = true;
     settle();
@@ -62,13 +63,14 @@ class PluginHarness : public PluginContext {
     return [] {};
   }
   FactorGraph& graph() override { return graph_; }
+  PoseGraph& pose_graph() override { return poses_; }
   KeyframeId add_keyframe(const KeyframeState& initial) override {
     pending_solve_ = true;
     const KeyframeId id = graph_.add_keyframe(initial);
+    poses_.add_node(id, initial.stamp, initial.pose());
     own_keyframes_.push_back({id, initial.stamp, name_});
     return id;
   }
-  bool wait_for_local_solve(KeyframeId, double) override { return true; }  // solves run inline, as deterministic
   void report_frame_pose(Timestamp stamp, const Eigen::Isometry3d& T) override { frame_poses[stamp] = T; }
   void request_global_optimization() override {}
   void provide_pose_prediction(PosePredictor p) override { predictor = std::move(p); }
@@ -77,7 +79,6 @@ class PluginHarness : public PluginContext {
   }
   void publish(MeasurementPtr m) override { published.push_back(std::move(m)); }
   Diagnostics& diagnostics() override { return diag_; }
-  bool deterministic() const override { return true; }
   const ChannelCalibration& calibration(const std::string& channel) const override {
     return calibration_.channels.at(channel);
   }
@@ -95,6 +96,7 @@ class PluginHarness : public PluginContext {
  private:
   std::string name_;
   Calibration calibration_;
+  PoseGraph poses_;
   FactorGraph graph_;
   TimingTable timings_;
   WarningLog warnings_;

@@ -1,0 +1,189 @@
+#pragma once
+// The factor graph's internals, shared by its public methods (factor_graph.cpp) and its solve
+// (factor_graph_solve.cpp). Everything here is guarded by `mutex` unless it says otherwise.
+#include <algorithm>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "lvio/factor_graph.hpp"
+#include "robust_loss.hpp"
+
+namespace lvio {
+
+extern const char* const kMarginalPriorFamily;
+
+
+
+// One parameter block of a solve: a copy of its values, solved unlocked.
+struct SolveBlock {
+  std::vector<double> values;
+  double* data = nullptr;  // where the solver holds it, copied back to values after the solve
+  ceres::Manifold* manifold = nullptr;
+  bool constant = false;
+};
+using SolveBlocks = std::map<VariableRef, SolveBlock>;
+
+// The information of keyframe `id`'s pose relative to its predecessor (rotation R_predecessor, held fixed in the
+// solve), from the marginal covariance of its rotation and position in the solved `problem`: that of the error e
+// of lvio/relative_pose_factor.hpp. Empty when Ceres cannot compute it (a rank-deficient window).
+std::optional<Eigen::Matrix<double, 6, 6>> relative_information(ceres::Problem& problem, const SolveBlocks& blocks,
+                                                                KeyframeId id, const Eigen::Quaterniond& R_predecessor);
+
+// What a departure carries when the window gave no information: 0.05 rad and 0.5 m, a weak constraint that a
+// loop or GPS factor overrides.
+Eigen::Matrix<double, 6, 6> default_departure_information();
+
+struct FactorGraph::Impl {
+  struct KeyframeEntry {
+    KeyframeState meta;
+    PackedState values;
+    std::set<StateBlock> constant;
+  };
+  struct VariableEntry {
+    std::string label;
+    std::vector<double> values;
+    std::shared_ptr<ceres::Manifold> manifold;
+    bool constant = false;
+  };
+  struct FactorEntry {
+    std::string family;
+    std::shared_ptr<ceres::CostFunction> cost;
+    std::vector<VariableRef> refs;
+  };
+
+  mutable std::mutex mutex;
+  std::mutex solve_mutex;  // one local solve at a time
+  std::map<KeyframeId, KeyframeEntry> keyframes;
+  std::map<VariableId, VariableEntry> variables;
+  std::map<FactorId, FactorEntry> factors;
+  std::map<std::string, FamilyOptions> families;
+  KeyframeId next_keyframe = 1;
+  VariableId next_variable = 1;
+  FactorId next_factor = 1;
+  KeyframeId first_keyframe = 0;
+  KeyframeId last_local_solved = 0;  // newest keyframe any local solve has included
+  SolveReport last;
+  std::shared_ptr<ceres::Manifold> quaternion = std::make_shared<ceres::EigenQuaternionManifold>();
+
+  int block_size(const VariableRef& r) const {
+    if (r.kind == VariableRef::Kind::Keyframe) return state_block_size(r.block);
+    return static_cast<int>(variables.at(r.id).values.size());
+  }
+  bool exists(const VariableRef& r) const {
+    return r.kind == VariableRef::Kind::Keyframe ? keyframes.count(r.id) > 0 : variables.count(r.id) > 0;
+  }
+  // Which factors touch each keyframe or variable: a local solve gathers its factors from the window's keyframes,
+  // and removing a landmark must not scan every factor (a keyframe retires hundreds of them).
+  using Owner = std::pair<VariableRef::Kind, std::uint64_t>;
+  std::map<Owner, std::set<FactorId>> factors_of;
+  // Factors on plugin variables alone (a landmark's stereo depth prior, say), by variable; they join a local solve
+  // when all their variables are in it, or when those variables hang on no keyframe at all ("floating").
+  std::map<VariableId, std::set<FactorId>> variable_only_of;
+  std::map<VariableId, int> keyframe_links;  // factors touching the variable and a keyframe, retired ones included
+  std::set<FactorId> floating;
+  // Factors whose keyframes are all older than this can never be in a local solve again: they are freed.
+  KeyframeId retired_below = 0;
+
+  static bool variables_only(const FactorEntry& f) {
+    return std::all_of(f.refs.begin(), f.refs.end(),
+                       [](const VariableRef& r) { return r.kind == VariableRef::Kind::Variable; });
+  }
+  bool all_unlinked(const FactorEntry& f) const {
+    return std::all_of(f.refs.begin(), f.refs.end(), [&](const VariableRef& r) {
+      auto it = keyframe_links.find(r.id);
+      return it == keyframe_links.end() || it->second == 0;
+    });
+  }
+  // A factor a local solve can no longer reach: on keyframes only behind the window.
+  bool behind_window(const FactorEntry& f) const {
+    bool any = false;
+    for (const VariableRef& r : f.refs) {
+      if (r.kind != VariableRef::Kind::Keyframe) continue;
+      if (r.id >= retired_below) return false;
+      any = true;
+    }
+    return any;
+  }
+  void link(const VariableRef& r, int delta) {
+    int& n = keyframe_links[r.id];
+    const bool was_unlinked = n == 0;
+    n += delta;
+    if (was_unlinked == (n == 0)) return;
+    auto vo = variable_only_of.find(r.id);
+    if (vo == variable_only_of.end()) return;
+    for (FactorId f : vo->second) {
+      if (n != 0) floating.erase(f);
+      else if (all_unlinked(factors.at(f))) floating.insert(f);
+    }
+  }
+
+  void insert_factor(FactorId id, FactorEntry entry) {
+    for (const VariableRef& r : entry.refs) factors_of[{r.kind, r.id}].insert(id);
+    const bool only_variables = variables_only(entry);
+    if (only_variables) {
+      for (const VariableRef& r : entry.refs) variable_only_of[r.id].insert(id);
+      if (all_unlinked(entry)) floating.insert(id);
+    }
+    auto& stored = factors.emplace(id, std::move(entry)).first->second;
+    if (!only_variables)
+      for (const VariableRef& r : stored.refs)
+        if (r.kind == VariableRef::Kind::Variable) link(r, +1);
+  }
+  // `retiring`: the factor leaves with the past, so its variables stay linked to keyframes.
+  void erase_factor(FactorId id, bool retiring = false) {
+    auto it = factors.find(id);
+    if (it == factors.end()) return;
+    const bool only_variables = variables_only(it->second);
+    for (const VariableRef& r : it->second.refs) {
+      auto owner = factors_of.find({r.kind, r.id});
+      if (owner != factors_of.end()) {
+        owner->second.erase(id);
+        if (owner->second.empty()) factors_of.erase(owner);
+      }
+      if (r.kind != VariableRef::Kind::Variable) continue;
+      if (only_variables) {
+        auto vo = variable_only_of.find(r.id);
+        if (vo != variable_only_of.end()) {
+          vo->second.erase(id);
+          if (vo->second.empty()) variable_only_of.erase(vo);
+        }
+      } else if (!retiring) {
+        link(r, -1);
+      }
+    }
+    floating.erase(id);
+    factors.erase(it);
+  }
+  void drop_factors_touching(std::uint64_t id, VariableRef::Kind kind) {
+    auto owner = factors_of.find({kind, id});
+    if (owner == factors_of.end()) return;
+    const std::set<FactorId> ids = owner->second;  // erase_factor edits the index
+    for (FactorId f : ids) erase_factor(f);
+    if (kind == VariableRef::Kind::Variable) keyframe_links.erase(id);
+  }
+  // Frees the factors of keyframes that fell behind `oldest_free`, the oldest keyframe of this local solve (the
+  // window only moves forward: keyframes are added newest last), and says which keyframes left, for the pose graph.
+  std::vector<WindowDeparture> retire_before(KeyframeId oldest_free);
+  // Information of a keyframe relative to its predecessor, kept from the last full-window solve in which it was the
+  // oldest free keyframe, until it leaves.
+  std::map<KeyframeId, Eigen::Matrix<double, 6, 6>> window_information;
+
+  // graph.old_keyframes: marginalize (window_marginalization.cpp). The marginal priors are factors of family
+  // kMarginalPriorFamily whose cost is a MarginalPrior.
+  std::set<FactorId> priors;
+  std::vector<std::string> marginalization_failures;  // since the last solve reported them
+  // Folds the factors on keyframes older than `oldest_free` (not yet behind the window) into a new prior.
+  void marginalize_before(KeyframeId oldest_free, bool anchor_first);
+  bool held_constant(const VariableRef& r, bool anchor_first) const;
+  // A plugin that sets a block's value (re-initialization) discards the priors on it: they hold the old one.
+  void drop_priors_touching(const VariableRef& r);
+  // Keyframes moved rigidly by a global correction take their priors along.
+  void move_priors(const std::map<KeyframeId, Eigen::Isometry3d>& corrections);
+};
+
+}  // namespace lvio

@@ -1,0 +1,47 @@
+#include "robust_loss.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace lvio {
+
+void validate_family_options(const std::string& name, const FamilyOptions& o) {
+  if (!(o.weight >= 0.0) || !std::isfinite(o.weight))
+    throw std::invalid_argument("factor family '" + name + "': weight must be a finite number >= 0");
+  if (o.loss != RobustLoss::None && !(o.loss_scale > 0.0))
+    throw std::invalid_argument("factor family '" + name + "': loss_scale must be > 0");
+}
+
+std::unique_ptr<ceres::LossFunction> family_loss(const FamilyOptions& o) {
+  ceres::LossFunction* base = nullptr;
+  if (o.loss == RobustLoss::Huber) base = new ceres::HuberLoss(o.loss_scale);
+  if (o.loss == RobustLoss::Cauchy) base = new ceres::CauchyLoss(o.loss_scale);
+  if (o.weight == 1.0 && !base) return nullptr;
+  // A null base is the squared loss, so ScaledLoss alone is w·s.
+  return std::make_unique<ceres::ScaledLoss>(base, o.weight, ceres::TAKE_OWNERSHIP);
+}
+
+std::map<std::string, FamilyStats> family_stats(
+    const ceres::Problem& problem, const std::vector<std::pair<std::string, ceres::ResidualBlockId>>& blocks) {
+  std::map<std::string, FamilyStats> stats;
+  double total_weighted = 0;
+  for (const auto& [family, id] : blocks) {
+    double cost = 0, weighted = 0;
+    problem.EvaluateResidualBlock(id, false, &cost, nullptr, nullptr);
+    problem.EvaluateResidualBlock(id, true, &weighted, nullptr, nullptr);
+    FamilyStats& s = stats[family];
+    s.count += 1;
+    s.mean_cost += cost;
+    s.max_cost = std::max(s.max_cost, cost);
+    s.weighted_cost += weighted;
+    total_weighted += weighted;
+  }
+  for (auto& [family, s] : stats) {
+    s.mean_cost /= std::max(1, s.count);
+    s.chi2_share = total_weighted > 0 ? s.weighted_cost / total_weighted : 0.0;
+  }
+  return stats;
+}
+
+}  // namespace lvio

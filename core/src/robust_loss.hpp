@@ -1,0 +1,31 @@
+#pragma once
+// How a factor family's options enter a Ceres problem, and what its residuals come to after the solve; shared by
+// every graph that solves families (the sliding window's FactorGraph, the global PoseGraph). Factors carry their
+// whitened residual only: the family's weight and robust kernel are attached here at solve time, so changing
+// them takes effect at the next solve.
+#include <ceres/loss_function.h>
+#include <ceres/problem.h>
+
+#include <map>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "lvio/factor_graph.hpp"
+
+namespace lvio {
+
+// Throws std::invalid_argument naming the family when the weight is not a finite number >= 0, or a robust
+// kernel has no positive scale.
+void validate_family_options(const std::string& name, const FamilyOptions& options);
+
+// w·ρ(s) as a Ceres loss, s = ‖r‖²: ScaledLoss(w) around Huber or Cauchy with the family's loss_scale, or w·s
+// alone; nullptr (plain squared loss) when w = 1 and there is no kernel.
+std::unique_ptr<ceres::LossFunction> family_loss(const FamilyOptions& options);
+
+// FamilyStats of each family at the problem's current values, from its residual blocks (family, block).
+std::map<std::string, FamilyStats> family_stats(
+    const ceres::Problem& problem, const std::vector<std::pair<std::string, ceres::ResidualBlockId>>& blocks);
+
+}  // namespace lvio
