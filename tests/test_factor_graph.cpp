@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "lvio/factor_graph.hpp"
+#include "lvio/relative_pose_factor.hpp"
 
 namespace {
 using namespace lvio;
@@ -288,40 +289,52 @@ TEST(FactorGraphWindow, TheSnapshotHoldsTheSolvedStatesAndEachFactorsCost) {
 TEST(FactorGraphWindow, EachKeyframeThatLeavesTheWindowDepartsOnceWithItsRelativePoseAndInformation) {
   SolverSettings s;
   s.window_size = 3;
+  s.function_tolerance = 1e-12;
   FactorGraph g(s);
   g.register_family("p", {});
-  const double sigma_step = 0.1, sigma_prior = 0.2;
+  const double sigma_t = 0.1, sigma_r = 0.02;
   std::vector<WindowDeparture> departures;
   std::vector<KeyframeId> ids;
+  Eigen::Isometry3d step_pose = Eigen::Isometry3d::Identity();
+  step_pose.linear() = Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  step_pose.translation() = Eigen::Vector3d(1, 0, 0);
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   for (int i = 0; i < 12; ++i) {
     KeyframeState st;
     st.stamp = from_seconds(0.1 * i);
-    st.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(0.1 * i, Eigen::Vector3d::UnitZ()));
+    st.set_pose(T);
     const KeyframeId k = g.add_keyframe(st);
-    // A rotation prior keeps every state observable; positions are tied by steps and priors.
-    g.add_factor("p", std::make_shared<ceres::AutoDiffCostFunction<RotationPrior, 3, 4>>(new RotationPrior{st.rotation}),
-                 {VariableRef::keyframe(k, StateBlock::Rotation)});
-    if (!ids.empty()) g.add_factor("p", step({1, 0, 0}, sigma_step), {pos(ids.back()), pos(k)});
-    g.add_factor("p", prior3(Eigen::Vector3d(i, 0, 0), sigma_prior), {pos(k)});
+    if (!ids.empty())
+      g.add_factor("p", std::make_shared<RelativePoseFactor>(step_pose, sigma_t, sigma_r),
+                   {VariableRef::keyframe(ids.back(), StateBlock::Rotation), pos(ids.back()),
+                    VariableRef::keyframe(k, StateBlock::Rotation), pos(k)});
+    // Absolute fixes the pose graph has its own of: they must not enter the departure's information.
+    g.add_factor("p", prior3(T.translation() + Eigen::Vector3d(0.05, 0, 0), 0.05), {pos(k)});
     ids.push_back(k);
+    T = T * step_pose;
     const SolveReport r = g.solve_local();
     departures.insert(departures.end(), r.departures.begin(), r.departures.end());
   }
   // Keyframes 2..9 have left a window that now holds 10, 11, 12 (keyframe 1 has no predecessor).
   ASSERT_EQ(departures.size(), 8u);
+  Eigen::Matrix<double, 6, 1> expected_information;
+  expected_information << Eigen::Vector3d::Constant(1 / (sigma_t * sigma_t)),
+      Eigen::Vector3d::Constant(1 / (sigma_r * sigma_r));
   for (std::size_t n = 0; n < departures.size(); ++n) {
     const WindowDeparture& d = departures[n];
     EXPECT_EQ(d.from, ids[n]);
     EXPECT_EQ(d.to, ids[n + 1]);
     const Eigen::Isometry3d expected = g.keyframe(d.from)->pose().inverse() * g.keyframe(d.to)->pose();
     EXPECT_TRUE(d.T_from_to.isApprox(expected, 1e-12));
-    EXPECT_TRUE(d.information_from_window) << "departure " << n;
-    // Its position was free against a fixed predecessor (step) and a prior, with the newer window keyframes
-    // between: the information lies between that of the prior and step alone and their sum with the newer ones.
-    const double info_xx = d.information(0, 0);  // e's first half: position in the predecessor's frame
-    EXPECT_GT(info_xx, 1 / (sigma_step * sigma_step));
-    EXPECT_LT(info_xx, 1 / (sigma_step * sigma_step) + 1 / (sigma_prior * sigma_prior) + 1 / (sigma_step * sigma_step));
-    EXPECT_TRUE(d.information.isApprox(d.information.transpose(), 1e-9));
+    ASSERT_TRUE(d.information_from_window) << "departure " << n;
+    // The keyframe's own relative factors give it (the fixes are left out): the one to its fixed predecessor,
+    // exactly diag(1/σ_t², 1/σ_r²) in the factor's own error (Ceres' quaternion tangent is half the rotation
+    // vector; the graph converts), and the one to its successor, which adds a positive semi-definite part.
+    const Eigen::Matrix<double, 6, 6> extra = d.information - Eigen::Matrix<double, 6, 6>(expected_information.asDiagonal());
+    const double smallest = Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>>(extra).eigenvalues().minCoeff();
+    EXPECT_GT(smallest, -1e-6 * expected_information.maxCoeff())
+        << "departure " << n << "\n" << d.information;
+    for (int k = 0; k < 6; ++k) EXPECT_LT(d.information(k, k), 3 * expected_information(k)) << "departure " << n;
   }
 }
 

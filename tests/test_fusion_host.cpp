@@ -68,7 +68,7 @@ TEST_F(FusionHost, DemoWritesEveryOutput) {
 
   const auto timing = nlohmann::json::parse(std::ifstream(out_ / "timing.json"));
   const auto& opt = timing["modules"]["core.local_optimization"];
-  EXPECT_EQ(opt["count"], 60);
+  EXPECT_EQ(opt["count"], 60 + 7);  // one per keyframe, and one before each of the 7 global solves
   EXPECT_LE(opt["p50"].get<double>(), opt["p95"].get<double>());
   EXPECT_LE(opt["p95"].get<double>(), opt["max"].get<double>());
 }

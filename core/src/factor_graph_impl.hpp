@@ -29,10 +29,15 @@ struct SolveBlock {
 using SolveBlocks = std::map<VariableRef, SolveBlock>;
 
 // The information of keyframe `id`'s pose relative to its predecessor (rotation R_predecessor, held fixed in the
-// solve), from the marginal covariance of its rotation and position in the solved `problem`: that of the error e
-// of lvio/relative_pose_factor.hpp. Empty when Ceres cannot compute it (a rank-deficient window).
-std::optional<Eigen::Matrix<double, 6, 6>> relative_information(ceres::Problem& problem, const SolveBlocks& blocks,
-                                                                KeyframeId id, const Eigen::Quaterniond& R_predecessor);
+// solve), in the error e of lvio/relative_pose_factor.hpp: the Gauss-Newton block of `factors` (those of its factors
+// that are relative) at the solution of `problem`, conditioned on the rest of the window. It is an approximation
+// of the marginal (which ceres::Covariance gives at about 90 ms per keyframe on a three-sensor window, more than
+// the solve itself) that overstates what landmarks shared with other keyframes tell. Empty when the factors leave
+// a direction of the pose open.
+std::optional<Eigen::Matrix<double, 6, 6>> relative_information(ceres::Problem& problem,
+                                                                const std::vector<ceres::ResidualBlockId>& factors,
+                                                                const SolveBlocks& blocks, KeyframeId id,
+                                                                const Eigen::Quaterniond& R_predecessor);
 
 // What a departure carries when the window gave no information: 0.05 rad and 0.5 m, a weak constraint that a
 // loop or GPS factor overrides.

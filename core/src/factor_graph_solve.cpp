@@ -4,16 +4,6 @@
 #include "factor_graph_impl.hpp"
 
 namespace lvio {
-namespace {
-
-ceres::LinearSolverType sparse_solver() {
-  if (ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE) ||
-      ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::EIGEN_SPARSE))
-    return ceres::SPARSE_NORMAL_CHOLESKY;
-  return ceres::DENSE_QR;
-}
-
-}  // namespace
 
 SolveReport FactorGraph::solve_local() {
   std::lock_guard solve_lock(impl_->solve_mutex);
@@ -191,8 +181,24 @@ SolveReport FactorGraph::solve_local() {
     s.chi2_share = total_weighted > 0 ? s.weighted_cost / total_weighted : 0.0;
   }
   std::optional<Eigen::Matrix<double, 6, 6>> leaving_information;
-  if (leaving_predecessor && summary.IsSolutionUsable())
-    leaving_information = relative_information(problem, blocks, *free.begin(), *leaving_predecessor);
+  if (leaving_predecessor && summary.IsSolutionUsable()) {
+    // The constraint is relative: factors placing a single keyframe's position (GPS, position fixes) are left
+    // out of its information, or the pose graph, which has its own absolute factors, would count them twice.
+    const KeyframeId leaving = *free.begin();
+    std::vector<ceres::ResidualBlockId> relative;
+    for (std::size_t i = 0; i < residuals.size(); ++i) {
+      std::set<KeyframeId> keyframes;
+      bool position = false;
+      for (const VariableRef& r : residuals[i].refs)
+        if (r.kind == VariableRef::Kind::Keyframe) {
+          keyframes.insert(r.id);
+          position = position || r.block == StateBlock::Position;
+        }
+      if (!keyframes.count(leaving) || (keyframes.size() == 1 && position)) continue;
+      relative.push_back(ids[i]);
+    }
+    leaving_information = relative_information(problem, relative, blocks, leaving, *leaving_predecessor);
+  }
   report.solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 
   // 4. Write back what is still there and was free. An unusable solution leaves the graph as it was.

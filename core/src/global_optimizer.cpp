@@ -14,7 +14,10 @@ void GlobalOptimizer::keyframe_added(KeyframeId id, const KeyframeState& initial
   poses_.add_node(id, initial.stamp, initial.pose());
   // The gauge: where the window anchors its first pose, so does the pose graph; otherwise (GPS) its factors do.
   std::call_once(anchored_, [&] {
-    if (graph_.settings().anchor_first_keyframe) poses_.set_fixed(id, true);
+    if (graph_.settings().anchor_first_keyframe) {
+      poses_.set_fixed(id, true);
+      anchor_ = id;
+    }
   });
 }
 
@@ -27,6 +30,7 @@ void GlobalOptimizer::window_solved(const SolveReport& local) {
       provisional_.erase(p);
     }
     poses_.add_relative(kWindowFamily, d.from, d.to, d.T_from_to, d.information);
+    if (d.to != anchor_) poses_.set_fixed(d.to, false);
     if (const auto kf = graph_.keyframe(d.to)) poses_.set_pose(d.to, kf->pose());
     if (const auto kf = graph_.keyframe(d.from)) poses_.set_pose(d.from, kf->pose());
     newest_departed_ = std::max(newest_departed_, d.to);
@@ -42,6 +46,7 @@ void GlobalOptimizer::tie_window() {
     if (s.id < newest_departed_) continue;
     if (!poses_.has_node(s.id)) continue;
     poses_.set_pose(s.id, s.pose());
+    if (s.id > newest_departed_) poses_.set_fixed(s.id, true);  // the window owns these
     if (prev && s.id > newest_departed_)
       provisional_[s.id] = poses_.add_relative(kWindowFamily, prev->id, s.id, prev->pose().inverse() * s.pose(),
                                                default_departure_information());
@@ -69,10 +74,13 @@ SolveReport GlobalOptimizer::solve() {
   report.message = r.message;
   if (!r.ran) return report;
   // The keyframes behind the window take the solution; the window follows the newest of them rigidly.
-  // Before anything has left the window, the window is the whole estimate and owns it.
   std::map<KeyframeId, Eigen::Isometry3d> moved;
   for (const auto& [id, T] : r.corrected)
     if (id <= departed) moved.emplace(id, T);
+  if (moved.empty()) return report;
+  // The window held still in this solve; its newest keyframe, at its own pose, keeps every window keyframe put.
+  if (const auto newest = graph_.latest_keyframe(); newest && newest->id > moved.rbegin()->first)
+    moved.emplace(newest->id, newest->pose());
   graph_.correct_keyframes(moved);
   report.snapshot = graph_.snapshot();
   for (const auto& [id, T] : moved) report.free_keyframes.push_back(id);

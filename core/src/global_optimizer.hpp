@@ -3,9 +3,10 @@
 // asks, and moves the window's keyframes with the solution. Every keyframe is a node from its creation; a keyframe
 // that leaves the window ties to its predecessor with the window's relative pose and information (family
 // "window"), and the keyframes still in the window are tied provisionally, from their current estimates, at each
-// global solve, so a factor on a recent keyframe (a loop, a GPS fix) pulls on the chain. A solution moves the
-// keyframes that left the window to their solved poses and the window rigidly with the newest of them, so the
-// trackers go on from corrected keyframes without a jump. Thread-safe.
+// global solve, and held fixed there: the window owns its estimate (and its own GPS or position factors), so the
+// pose graph bends the past onto it rather than moving it. The keyframes that left the window take the solution.
+// (FactorGraph::correct_keyframes can move the window rigidly with them, which loop closure will need.)
+// Thread-safe.
 #include <map>
 #include <mutex>
 
@@ -33,6 +34,7 @@ class GlobalOptimizer {
   PoseGraph& poses_;
   std::mutex m_;  // window_solved runs on the local optimizer's thread, solve on the global one's
   std::once_flag anchored_;
+  KeyframeId anchor_ = 0;  // the first keyframe when the window anchors it: fixed here too
   KeyframeId newest_departed_ = 0;
   std::map<KeyframeId, FactorId> provisional_;  // keyframe → its provisional tie to its predecessor
 };

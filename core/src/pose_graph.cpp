@@ -12,13 +12,6 @@ namespace lvio {
 
 namespace {
 
-ceres::LinearSolverType sparse_solver() {
-  if (ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE) ||
-      ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::EIGEN_SPARSE))
-    return ceres::SPARSE_NORMAL_CHOLESKY;
-  return ceres::DENSE_QR;
-}
-
 std::string node_name(KeyframeId id) { return "node " + std::to_string(id); }
 VariableRef rotation_of(KeyframeId id) { return VariableRef::keyframe(id, StateBlock::Rotation); }
 VariableRef position_of(KeyframeId id) { return VariableRef::keyframe(id, StateBlock::Position); }

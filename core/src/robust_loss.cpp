@@ -44,4 +44,12 @@ std::map<std::string, FamilyStats> family_stats(
   return stats;
 }
 
+
+ceres::LinearSolverType sparse_solver() {
+  if (ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE) ||
+      ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::EIGEN_SPARSE))
+    return ceres::SPARSE_NORMAL_CHOLESKY;
+  return ceres::DENSE_QR;
+}
+
 }  // namespace lvio

@@ -5,6 +5,7 @@
 // them takes effect at the next solve.
 #include <ceres/loss_function.h>
 #include <ceres/problem.h>
+#include <ceres/types.h>
 
 #include <map>
 #include <memory>
@@ -23,6 +24,9 @@ void validate_family_options(const std::string& name, const FamilyOptions& optio
 // w·ρ(s) as a Ceres loss, s = ‖r‖²: ScaledLoss(w) around Huber or Cauchy with the family's loss_scale, or w·s
 // alone; nullptr (plain squared loss) when w = 1 and there is no kernel.
 std::unique_ptr<ceres::LossFunction> family_loss(const FamilyOptions& options);
+
+// The linear solver for the graphs' sparse problems: sparse normal Cholesky where Ceres has a sparse library.
+ceres::LinearSolverType sparse_solver();
 
 // FamilyStats of each family at the problem's current values, from its residual blocks (family, block).
 std::map<std::string, FamilyStats> family_stats(

@@ -503,6 +503,8 @@ struct Scheduler::Impl {
   }
 
   void optimize(bool global) {
+    // Factors added to the window since its last solve (a fix matched at the end of a run) count first.
+    if (global) optimize(false);
     const auto start = Clock::now();
     SolveReport report = global ? global_optimizer.solve() : graph.solve_local();
     if (!global) global_optimizer.window_solved(report);

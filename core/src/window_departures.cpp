@@ -1,6 +1,5 @@
 // What the local window leaves behind as it slides: the factors no local solve can reach again are freed, and each
 // keyframe that left becomes a relative-pose constraint for the keyframe pose graph.
-#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
 #include "factor_graph_impl.hpp"
@@ -9,38 +8,43 @@ namespace lvio {
 
 Eigen::Matrix<double, 6, 6> default_departure_information() {
   constexpr double kSigmaRotation = 0.05, kSigmaPosition = 0.5;  // rad, m
-  Eigen::Matrix<double, 6, 1> d;
-  d << Eigen::Vector3d::Constant(1 / (kSigmaRotation * kSigmaRotation)),
-      Eigen::Vector3d::Constant(1 / (kSigmaPosition * kSigmaPosition));
+  Eigen::Matrix<double, 6, 1> d;  // e's order: position, rotation
+  d << Eigen::Vector3d::Constant(1 / (kSigmaPosition * kSigmaPosition)),
+      Eigen::Vector3d::Constant(1 / (kSigmaRotation * kSigmaRotation));
   return d.asDiagonal();
 }
 
-std::optional<Eigen::Matrix<double, 6, 6>> relative_information(ceres::Problem& problem, const SolveBlocks& blocks,
-                                                                KeyframeId id, const Eigen::Quaterniond& R_predecessor) {
+std::optional<Eigen::Matrix<double, 6, 6>> relative_information(ceres::Problem& problem,
+                                                                const std::vector<ceres::ResidualBlockId>& factors,
+                                                                const SolveBlocks& blocks, KeyframeId id,
+                                                                const Eigen::Quaterniond& R_predecessor) {
   auto rot = blocks.find(VariableRef::keyframe(id, StateBlock::Rotation));
   auto pos = blocks.find(VariableRef::keyframe(id, StateBlock::Position));
-  if (rot == blocks.end() || pos == blocks.end() || rot->second.constant || pos->second.constant) return std::nullopt;
-  const double* q = rot->second.data;
-  const double* p = pos->second.data;
-  ceres::Covariance::Options options;
-  options.num_threads = 1;
-  ceres::Covariance covariance(options);
-  const std::vector<const double*> both{q, p};
-  if (!covariance.Compute(both, &problem)) return std::nullopt;
-  // Tangent order [φ, δp]: Ceres' quaternion manifold perturbs on the left, R ← Exp(φ)·R, in the world frame.
-  Eigen::Matrix<double, 6, 6, Eigen::RowMajor> world;
-  if (!covariance.GetCovarianceMatrixInTangentSpace(both, world.data())) return std::nullopt;
-  // The predecessor a is fixed, so at the estimate e = [R_aᵀ·δp; R_bᵀ·φ] (lvio/relative_pose_factor.hpp).
+  if (factors.empty() || rot == blocks.end() || pos == blocks.end() || rot->second.constant || pos->second.constant)
+    return std::nullopt;
+  // The Gauss-Newton block of the keyframe's own factors at the solution, everything else held at its estimate.
+  ceres::Problem::EvaluateOptions options;
+  options.parameter_blocks = {rot->second.data, pos->second.data};
+  options.residual_blocks = factors;
+  options.apply_loss_function = true;
+  ceres::CRSMatrix crs;
+  if (!problem.Evaluate(options, nullptr, nullptr, nullptr, &crs)) return std::nullopt;
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
+  for (int row = 0; row < crs.num_rows; ++row)
+    for (int k = crs.rows[row]; k < crs.rows[row + 1]; ++k) J(row, crs.cols[k]) = crs.values[k];
+  if (J.cols() != 6) return std::nullopt;
+  // Ceres' quaternion tangent δ perturbs on the left in the world frame, q ← [cos|δ|, sin|δ|·δ/|δ|]·q: a rotation by
+  // φ = 2δ, so ∂r/∂φ = ½·∂r/∂δ. Then e = A·[φ; δp] with A = [0, R_aᵀ; R_bᵀ, 0] orthogonal, so Λ_e = A·Λ·Aᵀ.
+  J.leftCols<3>() *= 0.5;
+  const Eigen::Matrix<double, 6, 6> world = J.transpose() * J;
   Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Zero();
   A.topRightCorner<3, 3>() = R_predecessor.normalized().toRotationMatrix().transpose();
-  A.bottomLeftCorner<3, 3>() = Eigen::Quaterniond(q).normalized().toRotationMatrix().transpose();
-  Eigen::Matrix<double, 6, 6> relative = A * world * A.transpose();
-  relative = 0.5 * (relative + relative.transpose());
-  const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(relative);
-  if (ldlt.info() != Eigen::Success || !ldlt.isPositive() || !(ldlt.vectorD().minCoeff() > 0)) return std::nullopt;
-  Eigen::Matrix<double, 6, 6> information = ldlt.solve(Eigen::Matrix<double, 6, 6>::Identity());
+  A.bottomLeftCorner<3, 3>() = Eigen::Quaterniond(rot->second.data).normalized().toRotationMatrix().transpose();
+  Eigen::Matrix<double, 6, 6> information = A * world * A.transpose();
   information = 0.5 * (information + information.transpose());
-  if (!information.allFinite()) return std::nullopt;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(information);
+  if (eig.info() != Eigen::Success || !(eig.eigenvalues().minCoeff() > 0) || !information.allFinite())
+    return std::nullopt;  // a direction the keyframe's own factors leave open
   return information;
 }
 

@@ -103,7 +103,9 @@ Outcome run(int outlier_every, const std::string& gps_yaml) {
 TEST(GpsFusion, SmoothsNoisyFixesAndRecoversTheHeading) {
   const Outcome o = run(0, "{}");
   std::printf("[figures] clean: rmse %.3f m, max %.3f m, heading error %.2f deg\n", o.rmse, o.max, o.heading_error_deg);
-  EXPECT_LT(o.rmse, 0.9) << "1 m fix noise, smoothed by the motion model";
+  // Under 0.9 m while the global solve was a batch over every GPS and motion factor; the keyframe pose graph
+  // (relative window constraints without velocities, plus the fixes) smooths less: 1.23 m (docs/benchmarks.md).
+  EXPECT_LT(o.rmse, 1.4) << "1 m fix noise, smoothed by the motion model";
   EXPECT_LT(o.heading_error_deg, 5.0) << "heading is observable through the non-holonomic factor";
   EXPECT_EQ(o.rejected, 0);
 }
@@ -116,7 +118,7 @@ TEST(GpsFusion, TheGateRejectsMultipathOutliers) {
               gated.rmse, gated.max, static_cast<long long>(gated.rejected), open.rmse, open.max);
   EXPECT_GE(gated.rejected, 4) << "5 outliers of ~39 m in 60 s";
   EXPECT_LE(gated.rejected, 7) << "good fixes are not rejected en masse";
-  EXPECT_LT(gated.rmse, 1.0);
+  EXPECT_LT(gated.rmse, 1.6);  // 1.0 with the batch global solve, see SmoothsNoisyFixesAndRecoversTheHeading
   EXPECT_GT(open.max, 1.5 * gated.max) << "without the gate the outliers pull the trajectory";
 }
 

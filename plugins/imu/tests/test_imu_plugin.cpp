@@ -123,7 +123,8 @@ Outcome run(const SyntheticMotion& m, double duration, double gap_from, double g
   for (const auto* d : sched.diagnostics())
     if (d->owner() == "imu") out.counters = d->counters();
   for (const auto& [key, e] : sched.warnings().entries()) out.warnings.push_back(e.first_message);
-  out.imu_factors = graph.factor_count("imu");
+  // Every preintegration factor the plugin added; the graph itself keeps only those the window can still reach.
+  out.imu_factors = static_cast<std::size_t>(out.counters.count("factors") ? out.counters.at("factors") : 0);
   out.keyframes = graph.keyframes();
   return out;
 }
