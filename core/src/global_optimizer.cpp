@@ -1,6 +1,7 @@
 #include "global_optimizer.hpp"
 
 #include <chrono>
+#include <stdexcept>
 
 #include "factor_graph_impl.hpp"
 
@@ -29,7 +30,12 @@ void GlobalOptimizer::window_solved(const SolveReport& local) {
       poses_.remove_factor(p->second);
       provisional_.erase(p);
     }
-    poses_.add_relative(kWindowFamily, d.from, d.to, d.T_from_to, d.information);
+    try {
+      poses_.add_relative(kWindowFamily, d.from, d.to, d.T_from_to, d.information);
+    } catch (const std::invalid_argument&) {
+      // An information matrix round-off made indefinite must not cost the chain its link.
+      poses_.add_relative(kWindowFamily, d.from, d.to, d.T_from_to, default_departure_information());
+    }
     if (d.to != anchor_) poses_.set_fixed(d.to, false);
     if (const auto kf = graph_.keyframe(d.to)) poses_.set_pose(d.to, kf->pose());
     if (const auto kf = graph_.keyframe(d.from)) poses_.set_pose(d.from, kf->pose());
