@@ -104,7 +104,7 @@ TEST(GpsFusion, SmoothsNoisyFixesAndRecoversTheHeading) {
   const Outcome o = run(0, "{}");
   std::printf("[figures] clean: rmse %.3f m, max %.3f m, heading error %.2f deg\n", o.rmse, o.max, o.heading_error_deg);
   // Under 0.9 m while the global solve was a batch over every GPS and motion factor; the keyframe pose graph
-  // (relative window constraints without velocities, plus the fixes) smooths less: 1.23 m (docs/benchmarks.md).
+  // (relative window constraints without velocities, plus the fixes) smooths less: 1.20 m (docs/benchmarks.md).
   EXPECT_LT(o.rmse, 1.4) << "1 m fix noise, smoothed by the motion model";
   EXPECT_LT(o.heading_error_deg, 5.0) << "heading is observable through the non-holonomic factor";
   EXPECT_EQ(o.rejected, 0);
