@@ -116,11 +116,7 @@ SolveReport FactorGraph::solve_local() {
   }
 
   // 2. Build and solve. Weights and robust kernels are attached here, from the families' current options.
-  ceres::Problem::Options problem_options;
-  problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  ceres::Problem problem(problem_options);
+  ceres::Problem problem(borrowing_problem_options());
   // One buffer, in block order: ceres::Covariance orders blocks by address, which must not depend on the heap's
   // history, or deterministic runs would differ in the last bits.
   std::size_t total = 0;
@@ -133,8 +129,7 @@ SolveReport FactorGraph::solve_local() {
     problem.AddParameterBlock(b.data, static_cast<int>(b.values.size()), b.manifold);
     if (b.constant) problem.SetParameterBlockConstant(b.data);
   }
-  std::map<std::string, std::unique_ptr<ceres::LossFunction>> losses;
-  for (const auto& [name, o] : families) losses.emplace(name, family_loss(o));
+  const auto losses = family_losses(families);
   std::vector<ceres::ResidualBlockId> ids;
   for (const Residual& res : residuals) {
     std::vector<double*> params;
@@ -142,15 +137,9 @@ SolveReport FactorGraph::solve_local() {
     ids.push_back(problem.AddResidualBlock(res.cost.get(), losses.at(res.family).get(), params));
   }
 
-  ceres::Solver::Options options;
-  options.linear_solver_type = sparse_solver();
-  options.max_num_iterations = settings_.max_iterations;
-  options.function_tolerance = settings_.function_tolerance;
-  options.num_threads = settings_.num_threads;
-  options.logging_type = ceres::SILENT;
-  options.minimizer_progress_to_stdout = false;
   ceres::Solver::Summary summary;
-  ceres::Solve(options, &problem, &summary);
+  ceres::Solve(solver_options(settings_.max_iterations, settings_.function_tolerance, settings_.num_threads), &problem,
+               &summary);
 
   report.ran = true;
   report.converged = summary.termination_type == ceres::CONVERGENCE;

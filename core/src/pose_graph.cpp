@@ -279,17 +279,12 @@ PoseGraph::Result PoseGraph::solve() {
   }
 
   // 2. Build and solve, each family's weight and kernel from its current options.
-  ceres::Problem::Options problem_options;
-  problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  ceres::Problem problem(problem_options);
+  ceres::Problem problem(borrowing_problem_options());
   for (auto& [r, b] : blocks) {
     problem.AddParameterBlock(b.values.data(), static_cast<int>(b.values.size()), b.manifold.get());
     if (b.fixed) problem.SetParameterBlockConstant(b.values.data());
   }
-  std::map<std::string, std::unique_ptr<ceres::LossFunction>> losses;
-  for (const auto& [name, o] : families) losses.emplace(name, family_loss(o));
+  const auto losses = family_losses(families);
   std::vector<std::pair<std::string, ceres::ResidualBlockId>> ids;
   ids.reserve(factors.size());
   std::vector<double*> params;
@@ -299,14 +294,9 @@ PoseGraph::Result PoseGraph::solve() {
     ids.emplace_back(f.family, problem.AddResidualBlock(f.cost.get(), losses.at(f.family).get(), params));
   }
 
-  ceres::Solver::Options options;
-  options.linear_solver_type = sparse_solver();
-  options.max_num_iterations = settings_.max_iterations;
-  options.function_tolerance = settings_.function_tolerance;
-  options.num_threads = settings_.num_threads;
-  options.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
-  ceres::Solve(options, &problem, &summary);
+  ceres::Solve(solver_options(settings_.max_iterations, settings_.function_tolerance, settings_.num_threads), &problem,
+               &summary);
 
   result.ran = true;
   result.converged = summary.termination_type == ceres::CONVERGENCE;

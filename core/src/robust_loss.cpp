@@ -45,11 +45,32 @@ std::map<std::string, FamilyStats> family_stats(
 }
 
 
-ceres::LinearSolverType sparse_solver() {
-  if (ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE) ||
-      ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::EIGEN_SPARSE))
-    return ceres::SPARSE_NORMAL_CHOLESKY;
-  return ceres::DENSE_QR;
+std::map<std::string, std::unique_ptr<ceres::LossFunction>> family_losses(
+    const std::map<std::string, FamilyOptions>& families) {
+  std::map<std::string, std::unique_ptr<ceres::LossFunction>> losses;
+  for (const auto& [name, o] : families) losses.emplace(name, family_loss(o));
+  return losses;
+}
+
+ceres::Problem::Options borrowing_problem_options() {
+  ceres::Problem::Options o;
+  o.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  o.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  o.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  return o;
+}
+
+ceres::Solver::Options solver_options(int max_iterations, double function_tolerance, int num_threads) {
+  ceres::Solver::Options o;
+  const bool sparse = ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE) ||
+                      ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::EIGEN_SPARSE);
+  o.linear_solver_type = sparse ? ceres::SPARSE_NORMAL_CHOLESKY : ceres::DENSE_QR;
+  o.max_num_iterations = max_iterations;
+  o.function_tolerance = function_tolerance;
+  o.num_threads = num_threads;
+  o.logging_type = ceres::SILENT;
+  o.minimizer_progress_to_stdout = false;
+  return o;
 }
 
 }  // namespace lvio

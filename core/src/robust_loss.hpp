@@ -5,6 +5,7 @@
 // them takes effect at the next solve.
 #include <ceres/loss_function.h>
 #include <ceres/problem.h>
+#include <ceres/solver.h>
 #include <ceres/types.h>
 
 #include <map>
@@ -25,8 +26,15 @@ void validate_family_options(const std::string& name, const FamilyOptions& optio
 // alone; nullptr (plain squared loss) when w = 1 and there is no kernel.
 std::unique_ptr<ceres::LossFunction> family_loss(const FamilyOptions& options);
 
-// The linear solver for the graphs' sparse problems: sparse normal Cholesky where Ceres has a sparse library.
-ceres::LinearSolverType sparse_solver();
+// Every family's loss by name, for one solve.
+std::map<std::string, std::unique_ptr<ceres::LossFunction>> family_losses(
+    const std::map<std::string, FamilyOptions>& families);
+
+// What both graphs build their problems and solve with: the graph keeps its cost functions, losses and manifolds
+// (shared with plugins and with solves still running), and Ceres solves silently, with sparse normal Cholesky
+// where it has a sparse library.
+ceres::Problem::Options borrowing_problem_options();
+ceres::Solver::Options solver_options(int max_iterations, double function_tolerance, int num_threads);
 
 // FamilyStats of each family at the problem's current values, from its residual blocks (family, block).
 std::map<std::string, FamilyStats> family_stats(
