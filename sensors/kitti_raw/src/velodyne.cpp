@@ -11,11 +11,35 @@
 namespace lvio::kitti_raw {
 namespace fs = std::filesystem;
 
-std::int16_t ring_of(double x, double y, double z, const RingModel& model) {
-  const double elevation_deg = std::atan2(z, std::hypot(x, y)) * 180.0 / M_PI;
-  const double row = std::round((elevation_deg - model.bottom_angle_deg) / model.vertical_resolution_deg);
-  return static_cast<std::int16_t>(std::clamp(row, 0.0, static_cast<double>(model.rows - 1)));
-}
+namespace {
+
+// The ring of a point without a trigonometric call: ring k starts where the elevation reaches the bottom angle plus
+// (k − ½) rows, so the ring is the number of those starts at or below the point's elevation, compared as tangents
+// (tan is increasing on (−90°, 90°)). A sweep has ~120k points, and atan2 with hypot per point was a tenth of a
+// whole run's CPU time.
+class RingTable {
+ public:
+  explicit RingTable(const RingModel& model) {
+    for (int k = 1; k < model.rows; ++k) {
+      const double start_deg = model.bottom_angle_deg + (k - 0.5) * model.vertical_resolution_deg;
+      starts_.push_back(start_deg >= 90.0    ? HUGE_VAL
+                        : start_deg <= -90.0 ? -HUGE_VAL
+                                             : std::tan(start_deg * M_PI / 180.0));
+    }
+  }
+  std::int16_t operator()(double x, double y, double z) const {
+    const double horizontal = std::sqrt(x * x + y * y);
+    const double slope = horizontal > 0 ? z / horizontal : (z > 0 ? HUGE_VAL : z < 0 ? -HUGE_VAL : 0.0);
+    return static_cast<std::int16_t>(std::upper_bound(starts_.begin(), starts_.end(), slope) - starts_.begin());
+  }
+
+ private:
+  std::vector<double> starts_;  // ascending
+};
+
+}  // namespace
+
+std::int16_t ring_of(double x, double y, double z, const RingModel& model) { return RingTable(model)(x, y, z); }
 
 double time_offset_of(double x, double y, const SweepTiming& sweep) {
   const double fraction = (M_PI - std::atan2(y, x)) / (2.0 * M_PI);  // 0 at the rear (θ = +π), 1 at θ = −π
@@ -100,8 +124,9 @@ std::optional<std::vector<LidarPoint>> read_velodyne_file(const std::string& pat
 PointCloud make_cloud(std::vector<LidarPoint> points, const std::optional<SweepTiming>& sweep, const RingModel& model) {
   PointCloud c;
   c.points = std::move(points);
+  const RingTable ring(model);
   for (auto& p : c.points) {
-    p.ring = ring_of(p.x, p.y, p.z, model);
+    p.ring = ring(p.x, p.y, p.z);
     p.time_offset = sweep ? static_cast<float>(time_offset_of(p.x, p.y, *sweep)) : std::nanf("");
   }
   c.has_ring = true;

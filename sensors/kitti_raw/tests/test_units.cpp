@@ -1,6 +1,7 @@
 // Parsers and formulas on hand-made input: stamps, OXTS packets, GNSS status, ring and sweep time.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "lvio/kitti_raw/oxts.hpp"
@@ -142,6 +143,32 @@ TEST(KittiVelodyne, RingFollowsTheRangeImageModel) {
   EXPECT_EQ(at_elevation(-24.9 + 63 * 0.427), 63);
   EXPECT_EQ(at_elevation(-40), 0);
   EXPECT_EQ(at_elevation(10), 63);
+}
+
+TEST(KittiVelodyne, RingMatchesTheElevationFormulaOnAWholeSweep) {
+  // make_cloud compares tangents; the header's formula takes the elevation's atan2. They agree on every point not
+  // within rounding of a ring boundary, including the clamped ones far above and below the beams.
+  const RingModel model;
+  std::vector<LidarPoint> points;
+  for (int i = 0; i < 20000; ++i) {
+    const double azimuth = 0.37 * i, elevation_deg = -40 + 55.0 * ((i * 7919) % 20000) / 20000.0;
+    const double range = 2 + (i % 97);
+    LidarPoint p;
+    p.x = static_cast<float>(range * std::cos(elevation_deg * M_PI / 180) * std::cos(azimuth));
+    p.y = static_cast<float>(range * std::cos(elevation_deg * M_PI / 180) * std::sin(azimuth));
+    p.z = static_cast<float>(range * std::sin(elevation_deg * M_PI / 180));
+    points.push_back(p);
+  }
+  const PointCloud cloud = make_cloud(points, std::nullopt, model);
+  int compared = 0;
+  for (const LidarPoint& p : cloud.points) {
+    const double rows = (std::atan2(p.z, std::hypot(p.x, p.y)) * 180 / M_PI - model.bottom_angle_deg) /
+                        model.vertical_resolution_deg;
+    if (std::abs(rows - std::floor(rows) - 0.5) < 1e-6) continue;
+    EXPECT_EQ(p.ring, static_cast<int>(std::clamp(std::round(rows), 0.0, model.rows - 1.0)));
+    ++compared;
+  }
+  EXPECT_GT(compared, 19900);
 }
 
 TEST(KittiVelodyne, TimeOffsetSweepsClockwiseFromTheRear) {
