@@ -12,10 +12,6 @@
 
 namespace lvio {
 
-bool VariableRef::operator<(const VariableRef& o) const {
-  return std::tie(kind, id, block) < std::tie(o.kind, o.id, o.block);
-}
-
 FactorGraph::FactorGraph(SolverSettings settings) : settings_(settings), impl_(std::make_unique<Impl>()) {
   if (settings_.window_size < 1) throw std::invalid_argument("graph.window_size must be >= 1");
   if (settings_.old_keyframes == OldKeyframes::Marginalize) impl_->families.emplace(kMarginalPriorFamily, FamilyOptions{});

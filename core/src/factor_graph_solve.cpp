@@ -19,6 +19,7 @@ SolveReport FactorGraph::solve_local() {
     std::vector<VariableRef> refs;
   };
   std::map<VariableRef, Block> blocks;
+  std::vector<VariableRef> touched;  // the keys of `blocks`, sorted
   std::vector<Residual> residuals;
   std::map<std::string, FamilyOptions> families;
   std::set<KeyframeId> free;
@@ -51,44 +52,71 @@ SolveReport FactorGraph::solve_local() {
         report.message += "marginalization skipped: " + why + "; ";
     }
 
-    auto wanted_family = [&](const Impl::FactorEntry& f) {
-      const FamilyOptions& o = families.at(f.family);
-      return o.weight != 0.0 && o.in_local;
+    // Sorted vectors, not sets: a three-sensor window gathers ~15 000 factors, and node-based sets and per-factor
+    // map lookups took longer than building the Ceres problem.
+    std::map<std::string, bool> wanted;
+    for (const auto& [name, o] : families) wanted.emplace(name, o.weight != 0.0 && o.in_local);
+    using Chosen = std::pair<FactorId, const Impl::FactorEntry*>;
+    auto by_id = [](const Chosen& x, const Chosen& y) { return x.first < y.first; };
+    auto same_id = [](const Chosen& x, const Chosen& y) { return x.first == y.first; };
+    auto sort_unique = [](auto& v, auto less, auto equal) {
+      std::sort(v.begin(), v.end(), less);
+      v.erase(std::unique(v.begin(), v.end(), equal), v.end());
     };
-    // Factors enter the problem in id order, whichever index found them.
-    std::set<FactorId> chosen, extra;
+    std::vector<Chosen> chosen, extra;
     for (KeyframeId k : free) {
       auto owner = impl_->factors_of.find({VariableRef::Kind::Keyframe, k});
       if (owner == impl_->factors_of.end()) continue;
-      for (FactorId id : owner->second)
-        if (wanted_family(impl_->factors.at(id))) chosen.insert(id);
+      for (FactorId id : owner->second) {
+        const auto& f = impl_->factors.at(id);
+        if (wanted.at(f.family)) chosen.emplace_back(id, &f);
+      }
     }
-    std::set<VariableRef> touched;
-    for (FactorId id : chosen) {
-      const auto& f = impl_->factors.at(id);
-      touched.insert(f.refs.begin(), f.refs.end());
-    }
-    {
-      for (const VariableRef& r : touched) {
-        if (r.kind != VariableRef::Kind::Variable) continue;
-        auto vo = impl_->variable_only_of.find(r.id);
-        if (vo == impl_->variable_only_of.end()) continue;
-        for (FactorId id : vo->second) {
-          const auto& f = impl_->factors.at(id);
-          if (wanted_family(f) && std::all_of(f.refs.begin(), f.refs.end(),
-                                              [&](const VariableRef& v) { return touched.count(v) > 0; }))
-            extra.insert(id);
+    sort_unique(chosen, by_id, same_id);
+    // A window's factors name a few dozen keyframe blocks tens of thousands of times, and variables a few times
+    // each: the keyframe blocks go to a small set, the variables to a vector sorted once.
+    std::set<VariableRef> keyframe_blocks;
+    std::vector<VariableRef> variables;
+    auto note = [&](const std::vector<VariableRef>& refs) {
+      for (const VariableRef& r : refs) {
+        if (r.kind == VariableRef::Kind::Keyframe) {
+          keyframe_blocks.insert(r);
+        } else {
+          variables.push_back(r);
         }
       }
-      for (FactorId id : impl_->floating)
-        if (wanted_family(impl_->factors.at(id))) extra.insert(id);
-    }
-    for (const std::set<FactorId>* ids : {&chosen, &extra})
-      for (FactorId id : *ids) {
+    };
+    // Keyframe blocks sort before variables (VariableRef orders by kind first).
+    auto collect_touched = [&] {
+      sort_unique(variables, std::less<VariableRef>(), std::equal_to<VariableRef>());
+      touched.assign(keyframe_blocks.begin(), keyframe_blocks.end());
+      touched.insert(touched.end(), variables.begin(), variables.end());
+    };
+    for (const auto& c : chosen) note(c.second->refs);
+    collect_touched();
+    auto is_touched = [&](const VariableRef& v) { return std::binary_search(touched.begin(), touched.end(), v); };
+    for (const VariableRef& r : touched) {
+      if (r.kind != VariableRef::Kind::Variable) continue;
+      auto vo = impl_->variable_only_of.find(r.id);
+      if (vo == impl_->variable_only_of.end()) continue;
+      for (FactorId id : vo->second) {
         const auto& f = impl_->factors.at(id);
-        residuals.push_back({id, f.family, f.cost, f.refs});
-        touched.insert(f.refs.begin(), f.refs.end());
+        if (wanted.at(f.family) && std::all_of(f.refs.begin(), f.refs.end(), is_touched)) extra.emplace_back(id, &f);
       }
+    }
+    for (FactorId id : impl_->floating) {
+      const auto& f = impl_->factors.at(id);
+      if (wanted.at(f.family)) extra.emplace_back(id, &f);
+    }
+    // Factors enter the problem in id order, whichever index found them.
+    sort_unique(extra, by_id, same_id);
+    residuals.reserve(chosen.size() + extra.size());
+    for (const std::vector<Chosen>* list : {&chosen, &extra})
+      for (const auto& [id, f] : *list) {
+        residuals.push_back({id, f->family, f->cost, f->refs});
+        note(f->refs);
+      }
+    collect_touched();
     for (const VariableRef& r : touched) {
       Block b;
       if (r.kind == VariableRef::Kind::Keyframe) {
@@ -106,7 +134,7 @@ SolveReport FactorGraph::solve_local() {
         b.constant = v.constant;
         if (v.manifold) manifold_owners.push_back(v.manifold);
       }
-      blocks.emplace(r, std::move(b));
+      blocks.emplace_hint(blocks.end(), r, std::move(b));
     }
   }
   report.free_keyframes.assign(free.begin(), free.end());
@@ -123,8 +151,11 @@ SolveReport FactorGraph::solve_local() {
   for (const auto& [r, b] : blocks) total += b.values.size();
   std::vector<double> arena;
   arena.reserve(total);
+  std::vector<double*> data_of;  // parallel to `touched`, which is in block order
+  data_of.reserve(blocks.size());
   for (auto& [r, b] : blocks) {
     b.data = arena.data() + arena.size();
+    data_of.push_back(b.data);
     arena.insert(arena.end(), b.values.begin(), b.values.end());
     problem.AddParameterBlock(b.data, static_cast<int>(b.values.size()), b.manifold);
     if (b.constant) problem.SetParameterBlockConstant(b.data);
@@ -133,7 +164,8 @@ SolveReport FactorGraph::solve_local() {
   std::vector<ceres::ResidualBlockId> ids;
   for (const Residual& res : residuals) {
     std::vector<double*> params;
-    for (const VariableRef& r : res.refs) params.push_back(blocks.at(r).data);
+    for (const VariableRef& r : res.refs)
+      params.push_back(data_of[std::lower_bound(touched.begin(), touched.end(), r) - touched.begin()]);
     ids.push_back(problem.AddResidualBlock(res.cost.get(), losses.at(res.family).get(), params));
   }
 
@@ -152,22 +184,15 @@ SolveReport FactorGraph::solve_local() {
 
   // 3. Per-factor costs and per-family residual statistics at the solution.
   auto snapshot = std::make_shared<GraphSnapshot>();
-  double total_weighted = 0;
-  for (std::size_t i = 0; i < ids.size(); ++i) {
-    double cost = 0, weighted = 0;
-    problem.EvaluateResidualBlock(ids[i], false, &cost, nullptr, nullptr);
-    problem.EvaluateResidualBlock(ids[i], true, &weighted, nullptr, nullptr);
-    snapshot->costs.emplace(residuals[i].id, cost);
-    FamilyStats& s = report.families[residuals[i].family];
-    s.count += 1;
-    s.mean_cost += cost;
-    s.max_cost = std::max(s.max_cost, cost);
-    s.weighted_cost += weighted;
-    total_weighted += weighted;
-  }
-  for (auto& [family, s] : report.families) {
-    s.mean_cost /= std::max(1, s.count);
-    s.chi2_share = total_weighted > 0 ? s.weighted_cost / total_weighted : 0.0;
+  {
+    std::vector<std::pair<std::string, ceres::ResidualBlockId>> by_family;
+    by_family.reserve(ids.size());
+    for (std::size_t i = 0; i < ids.size(); ++i) by_family.emplace_back(residuals[i].family, ids[i]);
+    std::vector<double> costs;
+    report.families = family_stats(problem, by_family, losses, &costs);
+    snapshot->costs.reserve(ids.size());
+    for (std::size_t i = 0; i < ids.size(); ++i) snapshot->costs.emplace_back(residuals[i].id, costs[i]);
+    std::sort(snapshot->costs.begin(), snapshot->costs.end());
   }
   std::optional<Eigen::Matrix<double, 6, 6>> leaving_information;
   if (leaving_predecessor && summary.IsSolutionUsable()) {

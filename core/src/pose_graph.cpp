@@ -304,7 +304,7 @@ PoseGraph::Result PoseGraph::solve() {
   result.initial_cost = summary.initial_cost;
   result.final_cost = summary.final_cost;
   result.message = summary.message;
-  result.families = family_stats(problem, ids);
+  result.families = family_stats(problem, ids, losses);
 
   // 3. Write back free blocks nobody set or fixed while the solve ran. An unusable solution writes nothing.
   std::lock_guard lock(impl_->mutex);

@@ -36,8 +36,12 @@ std::map<std::string, std::unique_ptr<ceres::LossFunction>> family_losses(
 ceres::Problem::Options borrowing_problem_options();
 ceres::Solver::Options solver_options(int max_iterations, double function_tolerance, int num_threads);
 
-// FamilyStats of each family at the problem's current values, from its residual blocks (family, block).
-std::map<std::string, FamilyStats> family_stats(
-    const ceres::Problem& problem, const std::vector<std::pair<std::string, ceres::ResidualBlockId>>& blocks);
+// FamilyStats of each family at the problem's current values, from its residual blocks (family, block) and the
+// losses they were added with. Each block is evaluated once; its cost ½‖f‖² goes to `costs` when given, in
+// block order.
+using FamilyLosses = std::map<std::string, std::unique_ptr<ceres::LossFunction>>;
+std::map<std::string, FamilyStats> family_stats(const ceres::Problem& problem,
+                                                const std::vector<std::pair<std::string, ceres::ResidualBlockId>>& blocks,
+                                                const FamilyLosses& losses, std::vector<double>* costs = nullptr);
 
 }  // namespace lvio

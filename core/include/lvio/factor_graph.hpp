@@ -4,12 +4,15 @@
 #include <ceres/ceres.h>
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 #include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "lvio/keyframe_state.hpp"
@@ -27,7 +30,9 @@ struct VariableRef {
 
   static VariableRef keyframe(KeyframeId kf, StateBlock b) { return {Kind::Keyframe, kf, b}; }
   static VariableRef variable(VariableId v) { return {Kind::Variable, v, StateBlock::Position}; }
-  bool operator<(const VariableRef& o) const;
+  bool operator<(const VariableRef& o) const {  // inline: a solve sorts tens of thousands of them
+    return std::tie(kind, id, block) < std::tie(o.kind, o.id, o.block);
+  }
   bool operator==(const VariableRef& o) const { return kind == o.kind && id == o.id && block == o.block; }
 };
 
@@ -62,7 +67,7 @@ struct FamilyStats {
 struct GraphSnapshot {
   std::map<KeyframeId, KeyframeState> keyframes;
   std::map<VariableId, std::vector<double>> variables;
-  std::map<FactorId, double> costs;
+  std::vector<std::pair<FactorId, double>> costs;  // sorted by id: a solve has ~15 000 of them
 
   const KeyframeState* keyframe(KeyframeId id) const {
     auto it = keyframes.find(id);
@@ -73,8 +78,8 @@ struct GraphSnapshot {
     return it == variables.end() ? nullptr : &it->second;
   }
   std::optional<double> cost(FactorId id) const {
-    auto it = costs.find(id);
-    if (it == costs.end()) return std::nullopt;
+    auto it = std::lower_bound(costs.begin(), costs.end(), std::make_pair(id, -HUGE_VAL));
+    if (it == costs.end() || it->first != id) return std::nullopt;
     return it->second;
   }
 };
