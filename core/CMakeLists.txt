@@ -2,6 +2,7 @@ add_library(lvio_core SHARED
   src/config.cpp
   src/diagnostics.cpp
   src/factor_graph.cpp
+  src/factor_graph_apply.cpp
   src/marginalization.cpp
   src/factor_graph_solve.cpp
   src/window_departures.cpp
@@ -13,10 +14,12 @@ add_library(lvio_core SHARED
   src/pose_graph.cpp
   src/robust_loss.cpp
   src/scheduler.cpp
+  src/solve_trigger.cpp
   src/stream_monitor.cpp
   src/system.cpp
   src/trajectory_io.cpp
-  src/trajectory_recorder.cpp)
+  src/trajectory_recorder.cpp
+  src/transaction.cpp)
 add_library(lvio::core ALIAS lvio_core)
 set_target_properties(lvio_core PROPERTIES OUTPUT_NAME lvio_core EXPORT_NAME core)
 target_include_directories(lvio_core PUBLIC

@@ -17,6 +17,7 @@ add_executable(lvio_core_tests
   test_factor_graph.cpp
   test_plugin_loader.cpp
   test_scheduler.cpp
+  test_transactions.cpp
   test_stream_monitor.cpp
   test_system.cpp
   test_trajectory_io.cpp

@@ -143,15 +143,16 @@ class KeyframeMaker final : public Plugin {
   };
   void configure(PluginContext& ctx, const Params&) override {
     ctx_ = &ctx;
-    ctx.graph().register_family("prior", {});
+    ctx.register_family("prior", {});
     ctx.subscribe("a", [this](const Measurement& m) {
       KeyframeState s;
       s.stamp = m.stamp;
-      const auto id = ctx_->add_keyframe(s);
-      ctx_->graph().add_factor(
-          "prior",
-          std::make_shared<ceres::AutoDiffCostFunction<Prior, 3, 3>>(new Prior{static_cast<double>(m.stamp / ms)}),
-          {VariableRef::keyframe(id, StateBlock::Position)});
+      Transaction tx = ctx_->transaction();
+      const auto id = tx.add_keyframe(s);
+      tx.add_factor("prior",
+                    std::make_shared<ceres::AutoDiffCostFunction<Prior, 3, 3>>(new Prior{static_cast<double>(m.stamp / ms)}),
+                    {VariableRef::keyframe(id, StateBlock::Position)});
+      ctx_->submit(tx);
       ctx_->report_frame_pose(m.stamp, ctx_->graph().keyframe(id)->pose());
     });
     // The worker counts keyframe events handed over from on_keyframe.
@@ -309,7 +310,7 @@ class SolveWaiter final : public Plugin {
  public:
   void configure(PluginContext& ctx, const Params&) override {
     ctx_ = &ctx;
-    ctx.graph().register_family("prior", {});
+    ctx.register_family("prior", {});
     ctx.subscribe("a", [this](const Measurement& m) {
       if (last_) {
         if (events_through_ >= last_) ++event_before_next;
@@ -319,12 +320,14 @@ class SolveWaiter final : public Plugin {
       }
       KeyframeState s;
       s.stamp = m.stamp;
-      last_ = ctx_->add_keyframe(s);
+      Transaction tx = ctx_->transaction();
+      last_ = tx.add_keyframe(s);
       last_target_ = static_cast<double>(m.stamp / ms);
-      ctx_->graph().add_factor(
-          "prior", std::make_shared<ceres::AutoDiffCostFunction<KeyframeMaker::Prior, 3, 3>>(
-                       new KeyframeMaker::Prior{last_target_}),
-          {VariableRef::keyframe(last_, StateBlock::Position)});
+      tx.add_factor("prior",
+                    std::make_shared<ceres::AutoDiffCostFunction<KeyframeMaker::Prior, 3, 3>>(
+                        new KeyframeMaker::Prior{last_target_}),
+                    {VariableRef::keyframe(last_, StateBlock::Position)});
+      ctx_->submit(tx);
     });
   }
   void on_optimized(const OptimizationEvent& ev) override {

@@ -59,22 +59,6 @@ std::vector<std::string> FactorGraph::family_names() const {
   return names;
 }
 
-KeyframeId FactorGraph::add_keyframe(const KeyframeState& initial) {
-  std::lock_guard lock(impl_->mutex);
-  const KeyframeId id = impl_->next_keyframe++;
-  if (impl_->keyframes.empty() && impl_->first_keyframe == 0) impl_->first_keyframe = id;
-  Impl::KeyframeEntry e{initial, pack_state(initial), {}};
-  e.meta.id = id;
-  impl_->keyframes.emplace(id, std::move(e));
-  return id;
-}
-
-void FactorGraph::remove_keyframe(KeyframeId id) {
-  std::lock_guard lock(impl_->mutex);
-  impl_->keyframes.erase(id);
-  impl_->drop_factors_touching(id, VariableRef::Kind::Keyframe);
-}
-
 std::optional<KeyframeState> FactorGraph::keyframe(KeyframeId id) const {
   std::lock_guard lock(impl_->mutex);
   auto it = impl_->keyframes.find(id);
@@ -110,21 +94,6 @@ std::size_t FactorGraph::keyframe_count() const {
   return impl_->keyframes.size();
 }
 
-void FactorGraph::set_keyframe_state(const KeyframeState& state) {
-  std::lock_guard lock(impl_->mutex);
-  auto it = impl_->keyframes.find(state.id);
-  if (it == impl_->keyframes.end()) throw std::invalid_argument("set_keyframe_state: unknown keyframe");
-  const PackedState values = pack_state(state);
-  for (StateBlock b : {StateBlock::Rotation, StateBlock::Position, StateBlock::Velocity, StateBlock::AccelBias,
-                       StateBlock::GyroBias}) {
-    const int off = state_block_offset(b);
-    if (!std::equal(values.begin() + off, values.begin() + off + state_block_size(b), it->second.values.begin() + off))
-      impl_->drop_priors_touching(VariableRef::keyframe(state.id, b));
-  }
-  it->second.values = values;
-  it->second.meta.stamp = state.stamp;
-}
-
 void FactorGraph::correct_keyframes(const std::map<KeyframeId, Eigen::Isometry3d>& corrected) {
   if (corrected.empty()) return;
   std::lock_guard solve_lock(impl_->solve_mutex);  // a local solve running now would write the old window back
@@ -151,80 +120,11 @@ void FactorGraph::correct_keyframes(const std::map<KeyframeId, Eigen::Isometry3d
   impl_->move_priors(corrections);
 }
 
-VariableId FactorGraph::add_variable(const std::string& label, std::vector<double> initial,
-                                     std::shared_ptr<ceres::Manifold> manifold) {
-  if (initial.empty()) throw std::invalid_argument("variable '" + label + "' has no values");
-  if (manifold && manifold->AmbientSize() != static_cast<int>(initial.size()))
-    throw std::invalid_argument("variable '" + label + "': manifold size does not match its values");
-  std::lock_guard lock(impl_->mutex);
-  const VariableId id = impl_->next_variable++;
-  impl_->variables.emplace(id, Impl::VariableEntry{label, std::move(initial), std::move(manifold), false});
-  return id;
-}
-
-void FactorGraph::remove_variable(VariableId id) {
-  std::lock_guard lock(impl_->mutex);
-  impl_->variables.erase(id);
-  impl_->drop_factors_touching(id, VariableRef::Kind::Variable);
-}
-
 std::optional<std::vector<double>> FactorGraph::variable_value(VariableId id) const {
   std::lock_guard lock(impl_->mutex);
   auto it = impl_->variables.find(id);
   if (it == impl_->variables.end()) return std::nullopt;
   return it->second.values;
-}
-
-void FactorGraph::set_variable_value(VariableId id, std::vector<double> value) {
-  std::lock_guard lock(impl_->mutex);
-  auto it = impl_->variables.find(id);
-  if (it == impl_->variables.end()) throw std::invalid_argument("set_variable_value: unknown variable");
-  if (value.size() != it->second.values.size())
-    throw std::invalid_argument("set_variable_value: size mismatch for '" + it->second.label + "'");
-  if (value != it->second.values) impl_->drop_priors_touching(VariableRef::variable(id));
-  it->second.values = std::move(value);
-}
-
-void FactorGraph::set_constant(const VariableRef& ref, bool constant) {
-  std::lock_guard lock(impl_->mutex);
-  if (!impl_->exists(ref)) throw std::invalid_argument("set_constant: unknown keyframe or variable");
-  if (ref.kind == VariableRef::Kind::Variable) {
-    impl_->variables.at(ref.id).constant = constant;
-  } else if (constant) {
-    impl_->keyframes.at(ref.id).constant.insert(ref.block);
-  } else {
-    impl_->keyframes.at(ref.id).constant.erase(ref.block);
-  }
-}
-
-FactorId FactorGraph::add_factor(const std::string& family, std::shared_ptr<ceres::CostFunction> cost,
-                                 const std::vector<VariableRef>& refs) {
-  if (!cost) throw std::invalid_argument("add_factor: null cost function in family '" + family + "'");
-  std::lock_guard lock(impl_->mutex);
-  if (!impl_->families.count(family))
-    throw std::invalid_argument("add_factor: family '" + family + "' was never registered");
-  const auto& sizes = cost->parameter_block_sizes();
-  if (sizes.size() != refs.size())
-    throw std::invalid_argument("add_factor: family '" + family + "' cost takes " + std::to_string(sizes.size()) +
-                                " blocks, got " + std::to_string(refs.size()));
-  for (std::size_t i = 0; i < refs.size(); ++i) {
-    if (!impl_->exists(refs[i]))
-      throw std::invalid_argument("add_factor: family '" + family + "' refers to a removed or unknown block");
-    if (impl_->block_size(refs[i]) != sizes[i])
-      throw std::invalid_argument("add_factor: family '" + family + "' block " + std::to_string(i) + " has size " +
-                                  std::to_string(impl_->block_size(refs[i])) + ", cost expects " +
-                                  std::to_string(sizes[i]));
-  }
-  const FactorId id = impl_->next_factor++;
-  Impl::FactorEntry entry{family, std::move(cost), refs};
-  if (impl_->behind_window(entry)) return id;  // on states no local solve frees again: nothing would use it
-  impl_->insert_factor(id, std::move(entry));
-  return id;
-}
-
-void FactorGraph::remove_factor(FactorId id) {
-  std::lock_guard lock(impl_->mutex);
-  impl_->erase_factor(id);
 }
 
 std::size_t FactorGraph::factor_count() const {

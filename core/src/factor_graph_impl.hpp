@@ -67,13 +67,16 @@ struct FactorGraph::Impl {
   std::map<VariableId, VariableEntry> variables;
   std::map<FactorId, FactorEntry> factors;
   std::map<std::string, FamilyOptions> families;
-  KeyframeId next_keyframe = 1;
-  VariableId next_variable = 1;
-  FactorId next_factor = 1;
+  std::shared_ptr<GraphIds> ids = std::make_shared<GraphIds>();
   KeyframeId first_keyframe = 0;
   KeyframeId last_local_solved = 0;  // newest keyframe any local solve has included
   SolveReport last;
   std::shared_ptr<ceres::Manifold> quaternion = std::make_shared<ceres::EigenQuaternionManifold>();
+
+  // What applying a transaction does, item by item, once it has been validated (factor_graph_apply.cpp).
+  void set_keyframe_state(const KeyframeState& state);
+  void set_variable_value(VariableId id, const std::vector<double>& value);
+  void set_constant(const VariableRef& ref, bool constant);
 
   int block_size(const VariableRef& r) const {
     if (r.kind == VariableRef::Kind::Keyframe) return state_block_size(r.block);

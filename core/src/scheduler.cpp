@@ -15,6 +15,7 @@
 #include "lvio/params.hpp"
 #include "lvio/stream_monitor.hpp"
 #include "global_optimizer.hpp"
+#include "solve_trigger.hpp"
 #include "trajectory_recorder.hpp"
 
 namespace lvio {
@@ -101,10 +102,9 @@ struct Scheduler::Impl {
     std::set<std::string> outputs;  // channels of the spec's output roles
     std::vector<std::unique_ptr<Worker>> workers;
     std::atomic<bool> failed{false};
-    // The thread running one of this plugin's tasks, and what must happen once that task returns (a keyframe the
-    // task created may be solved only after the task has added its factors). Touched only by that thread.
+    // The thread running one of this plugin's tasks: a keyframe it submits holds the plugin's measurements until
+    // that keyframe's solve (a worker's keyframe does not hold the plugin's own thread).
     std::atomic<std::thread::id> task_thread{};
-    std::vector<std::function<void()>> after_task;
     // Threaded mode.
     std::deque<Task> queue;
     std::size_t queued_measurements = 0;
@@ -134,9 +134,15 @@ struct Scheduler::Impl {
     std::function<void()> spawn_worker(const std::string& wname, std::function<bool()> step) override {
       return core.spawn_worker(*this, wname, std::move(step));
     }
-    FactorGraph& graph() override { return core.graph; }
+    const FactorGraph& graph() const override { return core.graph; }
+    void register_family(const std::string& family, const FamilyOptions& defaults) override {
+      if (core.running) throw std::logic_error(name + ": register_family must be called from configure()");
+      core.graph.register_family(family, defaults);
+    }
+    Transaction transaction() override { return core.graph.transaction(); }
+    void submit(const Transaction& tx) override { core.submit(*this, tx); }
+    void defer_answer(KeyframeId id) override { core.trigger.defer(id, name); }
     PoseGraph& pose_graph() override { return core.poses; }
-    KeyframeId add_keyframe(const KeyframeState& initial) override { return core.add_keyframe(*this, initial); }
     void report_frame_pose(Timestamp stamp, const Eigen::Isometry3d& T) override {
       core.recorder.report(name, stamp, T);
     }
@@ -206,6 +212,8 @@ struct Scheduler::Impl {
   std::mutex solved_m;
   KeyframeId solved_through = 0;  // newest keyframe a finished local solve included
   std::thread local_thread, global_thread;
+  // Asks for a local solve whenever every plugin has answered for the oldest keyframes still waiting.
+  SolveTrigger trigger{[this] { request_local(); }};
 
   Impl(FactorGraph& g, SchedulerSettings s, PoseGraph* p)
       : graph(g),
@@ -268,15 +276,13 @@ struct Scheduler::Impl {
         fail(slot, "unknown exception");
       }
       slot.task_thread = std::thread::id{};
-      std::vector<std::function<void()>> hooks;
-      hooks.swap(slot.after_task);
-      for (auto& h : hooks) h();
     }
     if (task.after) task.after();
   }
 
   void fail(Slot& slot, const std::string& what) {
     slot.failed = true;
+    trigger.release(slot.name);  // a failed plugin answers for no keyframe
     slot.diag.set_health(Health::Failed, what);
     warnings.warn(slot.name + ".failed",
                   slot.name + ": plugin failed and is disabled for the rest of the run: " + what);
@@ -438,42 +444,40 @@ struct Scheduler::Impl {
   }
 
   // ---- keyframes and optimization ----
-  KeyframeId add_keyframe(Slot& creator, const KeyframeState& initial) {
-    const KeyframeId id = graph.add_keyframe(initial);
+  void submit(Slot& from, const Transaction& tx) {
+    graph.apply(tx);  // throws before changing anything
+    for (KeyframeId k : tx.answers()) trigger.answered(k, from.name);
+    for (const KeyframeState& s : tx.keyframes()) keyframe_added(from, s);
+  }
+
+  // Every other plugin hears of the keyframe and owes an answer to its solve (solve_trigger.hpp). The creator's
+  // factors came with it, and the creator's measurements wait for that solve.
+  void keyframe_added(Slot& creator, const KeyframeState& s) {
+    global_optimizer.keyframe_added(s.id, s);
     {
-      KeyframeState s = initial;
-      s.id = id;
-      global_optimizer.keyframe_added(id, s);
-    }
-    {
-      std::lock_guard s(stats_mutex);
+      std::lock_guard lock(stats_mutex);
       ++stats.keyframes;
     }
-    KeyframeEvent ev{id, initial.stamp, creator.name};
-    // The solve waits for every other plugin's event and for the creator's current callback to return (it adds
-    // its factors after this call), not for the creator's own event: a creator waiting for that solve in its
-    // next callback must not wait for itself.
-    auto remaining = std::make_shared<std::atomic<int>>(static_cast<int>(slots.size()));
-    auto one_done = [this, remaining] {
-      if (--*remaining == 0) request_local();
-    };
     if (creator.task_thread.load() == std::this_thread::get_id()) {
-      creator.after_task.push_back(one_done);
-      if (threaded()) {
-        creator.awaiting = id;
-        creator.awaiting_deadline =
-            Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(settings.solve_wait_s));
-      }
-    } else {
-      one_done();  // called from a worker: its factors are in already
+      creator.awaiting = s.id;
+      creator.awaiting_deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                                     std::chrono::duration<double>(settings.solve_wait_s));
     }
-    for (auto& s : slots) {
-      Slot* target = s.get();
+    std::vector<SolveTrigger::Owner> owed;
+    for (auto& slot : slots)
+      if (slot.get() != &creator && !slot->failed) owed.push_back(slot->name);
+    trigger.open(s.id, s.stamp, owed);
+    if (threaded()) {  // the local optimizer's thread waits for the earliest owed answer's deadline
+      std::lock_guard lock(opt_m);
+      opt_cv.notify_all();
+    }
+    const KeyframeEvent ev{s.id, s.stamp, creator.name};
+    for (auto& slot : slots) {
+      Slot* target = slot.get();
       std::function<void()> after;
-      if (target != &creator) after = one_done;
+      if (target != &creator) after = [this, target, id = s.id] { trigger.handled(id, target->name); };
       post(*target, Task{[target, ev] { target->plugin->on_keyframe(ev); }, after, false, {}});
     }
-    return id;
   }
 
   void request_local() {
@@ -506,9 +510,12 @@ struct Scheduler::Impl {
     // Factors added to the window since its last solve (a fix matched at the end of a run) count first.
     if (global) optimize(false);
     const auto start = Clock::now();
+    // Keyframes whose answers were all in when the solve started are in it, whatever it reports.
+    const KeyframeId ready = global ? 0 : trigger.ready_through();
     SolveReport report = global ? global_optimizer.solve() : graph.solve_local();
     if (!global) global_optimizer.window_solved(report);
-    const KeyframeId through = global || report.free_keyframes.empty() ? 0 : report.free_keyframes.back();
+    const KeyframeId through =
+        std::max(ready, global || report.free_keyframes.empty() ? KeyframeId{0} : report.free_keyframes.back());
     if (report.ran) {
       timings.record(global ? "core.global_optimization" : "core.local_optimization", ms_since(start));
       {
@@ -539,7 +546,23 @@ struct Scheduler::Impl {
     for (;;) {
       {
         std::unique_lock lock(opt_m);
-        opt_cv.wait(lock, [&] { return pending || opt_stop; });
+        for (;;) {
+          if (pending || opt_stop) break;
+          if (global) {
+            opt_cv.wait(lock);
+            continue;
+          }
+          // An answer owed past scheduler.solve_wait expires (its plugin is slow or its sensor silent), which
+          // may make a keyframe ready: expire_wall requests the solve itself, so drop the lock for it.
+          const auto deadline = trigger.next_wall_deadline(settings.solve_wait_s);
+          if (deadline == Clock::time_point::max()) {
+            opt_cv.wait(lock);
+          } else if (opt_cv.wait_until(lock, deadline) == std::cv_status::timeout) {
+            lock.unlock();
+            expire_owed(trigger.expire_wall(Clock::now(), settings.solve_wait_s));
+            lock.lock();
+          }
+        }
         if (!pending) return;
         pending = false;
       }
@@ -548,12 +571,29 @@ struct Scheduler::Impl {
     }
   }
 
-  // Deterministic mode: tasks first, then woken workers, then solves, until nothing is left.
+  void expire_owed(const std::vector<SolveTrigger::Owner>& owners) {
+    for (const auto& who : owners)
+      for (auto& slot : slots)
+        if (slot->name == who) {
+          slot->diag.count("answer_timeouts");
+          warnings.warn(who + ".answer_timeout", who + ": its factors for a keyframe did not come within scheduler.solve_wait; "
+                                                       "the keyframe was solved without them");
+        }
+  }
+
+  // Deterministic mode: tasks first, in the order they were posted, then woken workers, then solves, until
+  // nothing is left. A plugin waiting for its keyframe's solve takes only events meanwhile; its measurements
+  // stay queued until the solve, which may wait for measurements of other plugins still to come.
   void drain() {
     for (;;) {
-      if (!inline_queue.empty()) {
-        auto [slot, task] = std::move(inline_queue.front());
-        inline_queue.pop_front();
+      auto runnable = std::find_if(inline_queue.begin(), inline_queue.end(), [&](const auto& entry) {
+        Slot& slot = *entry.first;
+        if (slot.awaiting && solved(slot.awaiting)) slot.awaiting = 0;
+        return !entry.second.measurement || !slot.awaiting;
+      });
+      if (runnable != inline_queue.end()) {
+        auto [slot, task] = std::move(*runnable);
+        inline_queue.erase(runnable);
         execute(*slot, task);
         continue;
       }
@@ -721,12 +761,15 @@ struct Scheduler::Impl {
         std::this_thread::sleep_until(due);
       }
       ++stats.measurements;
+      if (!threaded()) expire_owed(trigger.expire_data(m->stamp, settings.solve_wait_s));
       if (threaded() && settings.rate == 0 && settings.max_lag_s > 0) hold_within_lag(m->stamp);
       dispatch(m, true, due);
       if (!threaded()) drain();
       if (progress) progress(recorder.frame_count(), m->stamp);
     }
 
+    quiesce();
+    trigger.close();  // the stream has ended: no answer still owed can come
     quiesce();
     for (auto& slot : slots) {
       Slot* target = slot.get();

@@ -132,7 +132,7 @@ void FactorGraph::Impl::marginalize_before(KeyframeId oldest_free, bool anchor_f
   if (!prior) return;
   std::vector<VariableRef> refs;
   for (const double* block : prior->kept_blocks()) refs.push_back(ref_of.at(block));
-  const FactorId id = next_factor++;
+  const FactorId id = ids->factor++;
   insert_factor(id, FactorEntry{kMarginalPriorFamily, prior, refs});
   priors.insert(id);
 }

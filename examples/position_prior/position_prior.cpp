@@ -41,7 +41,7 @@ class PositionPrior final : public lvio::Plugin {
     lvio::FamilyOptions family;
     family.loss = lvio::RobustLoss::Huber;
     family.loss_scale = 3.0;  // a fix more than 3 sigma off is down-weighted
-    ctx.graph().register_family("position", family);       // the sliding window
+    ctx.register_family("position", family);               // the sliding window
     ctx.pose_graph().register_family("position", family);  // every keyframe, in global optimizations
     ctx.subscribe(ctx.channel("fix"), [this](const lvio::Measurement& m) { on_fix(m); });
   }
@@ -79,7 +79,9 @@ class PositionPrior final : public lvio::Plugin {
       auto cost = std::make_shared<ceres::AutoDiffCostFunction<PositionFactor, 3, 3>>(
           new PositionFactor{f->second.position, 1.0 / f->second.sigma});
       const auto block = lvio::VariableRef::keyframe(best->id, lvio::StateBlock::Position);
-      ctx_->graph().add_factor("position", cost, {block});
+      lvio::Transaction tx = ctx_->transaction();
+      tx.add_factor("position", cost, {block});
+      ctx_->submit(tx);
       ctx_->pose_graph().add_factor("position", cost, {block});
       ctx_->diagnostics().count("fixes_used");
       if (++used_ % global_every_ == 0) ctx_->request_global_optimization();

@@ -1,6 +1,8 @@
 #pragma once
-// The one way anything writes the estimation problem. Plugins add keyframes, variables and factors here; the
-// scheduler's optimizer threads call solve_*(). Every method is thread-safe.
+// The sliding window's estimation problem. Everything that writes it goes through apply(Transaction): plugins
+// submit theirs through PluginContext::submit and see the graph read-only; the single-item methods below are
+// one-item transactions, for the host and tests. The scheduler's optimizer thread calls solve_local(). Every
+// method is thread-safe.
 #include <ceres/ceres.h>
 
 #include <Eigen/Core>
@@ -15,26 +17,11 @@
 #include <tuple>
 #include <vector>
 
+#include "lvio/graph_types.hpp"
 #include "lvio/keyframe_state.hpp"
+#include "lvio/transaction.hpp"
 
 namespace lvio {
-
-using VariableId = std::uint64_t;
-using FactorId = std::uint64_t;
-
-// A parameter block a factor touches: one block of a keyframe state, or a plugin-owned variable.
-struct VariableRef {
-  enum class Kind { Keyframe, Variable } kind = Kind::Variable;
-  std::uint64_t id = 0;
-  StateBlock block = StateBlock::Position;
-
-  static VariableRef keyframe(KeyframeId kf, StateBlock b) { return {Kind::Keyframe, kf, b}; }
-  static VariableRef variable(VariableId v) { return {Kind::Variable, v, StateBlock::Position}; }
-  bool operator<(const VariableRef& o) const {  // inline: a solve sorts tens of thousands of them
-    return std::tie(kind, id, block) < std::tie(o.kind, o.id, o.block);
-  }
-  bool operator==(const VariableRef& o) const { return kind == o.kind && id == o.id && block == o.block; }
-};
 
 enum class RobustLoss { None, Huber, Cauchy };
 
@@ -137,32 +124,36 @@ class FactorGraph {
   FamilyOptions family_options(const std::string& name) const;
   std::vector<std::string> family_names() const;
 
-  // Keyframes get increasing ids; the state's id field is ignored on input.
+  // A transaction whose ids come from this graph, and applying one: whole, or not at all (std::invalid_argument
+  // naming what is wrong, and the graph unchanged).
+  Transaction transaction() const;
+  void apply(const Transaction& tx);
+
+  // One-item transactions. Keyframes get increasing ids; the state's id field is ignored on input.
   KeyframeId add_keyframe(const KeyframeState& initial);
   void remove_keyframe(KeyframeId id);  // drops every factor touching it
-  std::optional<KeyframeState> keyframe(KeyframeId id) const;
-  std::optional<KeyframeState> latest_keyframe() const;
-  std::vector<KeyframeState> keyframes() const;  // in id order
-  std::size_t keyframe_count() const;
   void set_keyframe_state(const KeyframeState& state);  // state.id selects the keyframe
-  // A global correction: the given keyframes take the given poses (their velocities turn with them), and every
-  // newer keyframe moves rigidly with the newest of them, so the window follows without a jump.
-  void correct_keyframes(const std::map<KeyframeId, Eigen::Isometry3d>& corrected);
-
   // Plugin-owned variables (landmarks, gravity, extrinsics). The manifold may be null (Euclidean).
   VariableId add_variable(const std::string& label, std::vector<double> initial,
                           std::shared_ptr<ceres::Manifold> manifold = nullptr);
   void remove_variable(VariableId id);  // drops every factor touching it
-  std::optional<std::vector<double>> variable_value(VariableId id) const;
   void set_variable_value(VariableId id, std::vector<double> value);
-
   // Holds a block constant in every solve until released.
   void set_constant(const VariableRef& ref, bool constant);
-
   // The factor's parameter blocks are `refs`, in order; their sizes must match the cost function's.
   FactorId add_factor(const std::string& family, std::shared_ptr<ceres::CostFunction> cost,
                       const std::vector<VariableRef>& refs);
   void remove_factor(FactorId id);
+
+  // A global correction: the given keyframes take the given poses (their velocities turn with them), and every
+  // newer keyframe moves rigidly with the newest of them, so the window follows without a jump.
+  void correct_keyframes(const std::map<KeyframeId, Eigen::Isometry3d>& corrected);
+
+  std::optional<KeyframeState> keyframe(KeyframeId id) const;
+  std::optional<KeyframeState> latest_keyframe() const;
+  std::vector<KeyframeState> keyframes() const;  // in id order
+  std::size_t keyframe_count() const;
+  std::optional<std::vector<double>> variable_value(VariableId id) const;
   std::size_t factor_count() const;
   std::size_t factor_count(const std::string& family) const;
 
@@ -175,8 +166,9 @@ class FactorGraph {
 
   const SolverSettings& settings() const { return settings_; }
 
+  struct Impl;  // core/src/factor_graph_impl.hpp
+
  private:
-  struct Impl;
   SolverSettings settings_;
   std::unique_ptr<Impl> impl_;
 };

@@ -16,10 +16,11 @@
 #include "lvio/measurement.hpp"
 #include "lvio/params.hpp"
 #include "lvio/pose_graph.hpp"
+#include "lvio/transaction.hpp"
 
 namespace lvio {
 
-inline constexpr std::uint32_t kAbiVersion = 3;
+inline constexpr std::uint32_t kAbiVersion = 4;
 
 enum class PluginKind : std::uint32_t { Plugin = 1, Source = 2 };
 const char* plugin_kind_name(PluginKind k);
@@ -70,15 +71,25 @@ class PluginContext {
   // pending; the returned function wakes it. In deterministic mode steps run inline between measurements.
   virtual std::function<void()> spawn_worker(const std::string& name, std::function<bool()> step) = 0;
 
-  virtual FactorGraph& graph() = 0;
+  // The local window, read-only: a plugin changes it only by submitting transactions.
+  virtual const FactorGraph& graph() const = 0;
+  // From configure(): a factor family of this plugin; the config's overrides of it apply on top.
+  virtual void register_family(const std::string& name, const FamilyOptions& defaults) = 0;
+  // A transaction whose ids are reserved from the graph (lvio/transaction.hpp).
+  virtual Transaction transaction() = 0;
+  // Applies `tx` whole, or nothing of it (std::invalid_argument naming what is wrong). A keyframe in it is
+  // announced to every other plugin, and its local solve runs once each has answered: when its on_keyframe
+  // returns, or, if it called defer_answer() there, when it submits a transaction that answers the keyframe. The
+  // creator's next measurement comes after the optimization event of that solve, in every run mode, so a tracker
+  // always tracks against its keyframe's solved map.
+  virtual void submit(const Transaction& tx) = 0;
+  // From on_keyframe(ev): this plugin's factors for ev.id come later (the lidar waits for the sweep centred on the
+  // keyframe), in a transaction that answers it, possibly an empty one. The solve waits at most
+  // scheduler.solve_wait for it: of data time in deterministic runs, of wall time in threaded ones.
+  virtual void defer_answer(KeyframeId id) = 0;
   // The keyframe pose graph, for global factors (GPS positions, loops) on any keyframe: its nodes are the
   // keyframes, and request_global_optimization() solves it and moves the window with the solution.
   virtual PoseGraph& pose_graph() = 0;
-  // Adds a keyframe to the graph, tells every plugin, then triggers the local optimization once every other
-  // plugin has handled the event (the creator adds its own factors right after this returns). The creator's next
-  // measurement comes after the optimization event of a solve that included the keyframe, in every run mode, so
-  // a tracker always tracks against its keyframe's solved map (threaded runs wait at most scheduler.solve_wait).
-  virtual KeyframeId add_keyframe(const KeyframeState& initial) = 0;
   // One output pose per processed frame; stored relative to the newest keyframe so it follows later corrections.
   virtual void report_frame_pose(Timestamp stamp, const Eigen::Isometry3d& T_world_body) = 0;
   virtual void request_global_optimization() = 0;

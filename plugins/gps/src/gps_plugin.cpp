@@ -67,7 +67,7 @@ class GpsPlugin final : public Plugin {
     FamilyOptions family;
     family.loss = RobustLoss::Huber;
     family.loss_scale = 3.0;
-    ctx.graph().register_family("gps", family);       // the sliding window
+    ctx.register_family("gps", family);               // the sliding window
     ctx.pose_graph().register_family("gps", family);  // every keyframe, in global optimizations
     // Without an anchored first keyframe nothing else fixes the world frame, so it is ENU itself.
     world_is_enu_ = !ctx.graph().settings().anchor_first_keyframe;
@@ -129,10 +129,12 @@ class GpsPlugin final : public Plugin {
 
   void use(const Match& m) {
     if (!alignment_) {
-      alignment_ = ctx_->graph().add_variable("gps.T_enu_world", {0, 0, 0, 0});
+      Transaction tx = ctx_->transaction();
+      alignment_ = tx.add_variable("gps.T_enu_world", {0, 0, 0, 0});
+      if (world_is_enu_) tx.set_constant(VariableRef::variable(*alignment_), true);
+      ctx_->submit(tx);
       global_alignment_ = ctx_->pose_graph().add_variable("gps.T_enu_world", {0, 0, 0, 0});
       if (world_is_enu_) {
-        ctx_->graph().set_constant(VariableRef::variable(*alignment_), true);
         ctx_->pose_graph().set_variable_fixed(*global_alignment_, true);
         aligned_ = true;
       }
@@ -160,7 +162,9 @@ class GpsPlugin final : public Plugin {
     const Eigen::Vector3d dw = b->position - a->position, de = waiting_.back().fix.enu - waiting_.front().fix.enu;
     const double yaw = std::atan2(de.y(), de.x()) - std::atan2(dw.y(), dw.x());
     const Eigen::Vector3d t = waiting_.front().fix.enu - Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * a->position;
-    ctx_->graph().set_variable_value(*alignment_, {yaw, t.x(), t.y(), t.z()});
+    Transaction tx = ctx_->transaction();
+    tx.set_variable_value(*alignment_, {yaw, t.x(), t.y(), t.z()});
+    ctx_->submit(tx);
     ctx_->pose_graph().set_variable_value(*global_alignment_, {yaw, t.x(), t.y(), t.z()});
     aligned_ = true;
     ctx_->diagnostics().count("aligned");
@@ -197,9 +201,11 @@ class GpsPlugin final : public Plugin {
 
   void add(const Match& m) {
     const std::shared_ptr<ceres::CostFunction> cost(GpsPositionFactor::create(m.fix.enu, m.fix.cov, m.dt));
-    ctx_->graph().add_factor("gps", cost,
-                             {VariableRef::keyframe(m.keyframe, StateBlock::Position),
-                              VariableRef::keyframe(m.keyframe, StateBlock::Velocity), VariableRef::variable(*alignment_)});
+    Transaction tx = ctx_->transaction();
+    tx.add_factor("gps", cost,
+                  {VariableRef::keyframe(m.keyframe, StateBlock::Position),
+                   VariableRef::keyframe(m.keyframe, StateBlock::Velocity), VariableRef::variable(*alignment_)});
+    ctx_->submit(tx);
     // The pose graph has no velocities: the lever from the keyframe to the fix uses the window's, held fixed.
     if (const auto kf = ctx_->graph().keyframe(m.keyframe)) {
       PoseGraph& pg = ctx_->pose_graph();

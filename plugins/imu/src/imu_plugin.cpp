@@ -95,18 +95,21 @@ class ImuPlugin final : public Plugin {
     reprop_ba_ = p.get_double("repropagate_accel_bias");
     reprop_bg_ = p.get_double("repropagate_gyro_bias");
     FamilyOptions family;  // no robust loss: the IMU has no outliers a kernel should hide
-    ctx.graph().register_family("imu", family);
+    ctx.register_family("imu", family);
     ctx.subscribe(channel_, [this](const Measurement& m) { on_sample(m); });
   }
 
   void on_keyframe(const KeyframeEvent& ev) override {
     pending_.push_back(ev);
     process_pending();
+    // Its factor needs the samples up to the keyframe's stamp: the solve waits for them.
+    if (!pending_.empty() && pending_.back().id == ev.id) ctx_->defer_answer(ev.id);
   }
 
   void on_optimized(const OptimizationEvent& ev) override {
     if (!initialized_ || ev.global || !ev.report.snapshot) return;
     ScopedTimer timer(ctx_->diagnostics(), "repropagate");
+    Transaction tx = ctx_->transaction();
     for (auto& rec : factors_) {
       const KeyframeState* kf = ev.report.snapshot->keyframe(rec.link.i);
       if (!kf) continue;  // not in this solve: its biases did not move
@@ -117,11 +120,12 @@ class ImuPlugin final : public Plugin {
       // The factor in the graph is shared with a solve that may be running: replace it, never mutate it.
       auto fresh = std::make_shared<Preintegration>(pre);
       fresh->repropagate(kf->accel_bias, kf->gyro_bias);
-      ctx_->graph().remove_factor(rec.id);
+      tx.remove_factor(rec.id);
       rec.link.pre = fresh;
-      rec.id = add_factor(rec.link);
+      rec.id = add_factor(rec.link, tx);
       ctx_->diagnostics().count("repropagations");
     }
+    ctx_->submit(tx);
   }
 
  private:
@@ -150,6 +154,7 @@ class ImuPlugin final : public Plugin {
                                         ": re-initializing");
     while (!pending_.empty() && pending_.front().stamp < resume) {
       ctx_->diagnostics().count("unlinked_keyframes");
+      answer_without_factor(pending_.front().id);
       pending_.pop_front();
     }
     samples_.clear();
@@ -166,9 +171,19 @@ class ImuPlugin final : public Plugin {
 
   void process_pending() {
     while (!pending_.empty() && !samples_.empty() && pending_.front().stamp <= samples_.back().t) {
-      handle_keyframe(pending_.front());
+      Transaction tx = ctx_->transaction();
+      tx.answer(pending_.front().id);
+      handle_keyframe(pending_.front(), tx);
       pending_.pop_front();
+      ctx_->submit(tx);
+      after_submit();
     }
+  }
+
+  void answer_without_factor(KeyframeId id) {
+    Transaction tx = ctx_->transaction();
+    tx.answer(id);
+    ctx_->submit(tx);
   }
 
   // Samples before the last processed keyframe are needed no more (one is kept to interpolate its stamp).
@@ -177,7 +192,7 @@ class ImuPlugin final : public Plugin {
     while (samples_.size() > 1 && samples_[1].t <= last_kf_->stamp) samples_.pop_front();
   }
 
-  void handle_keyframe(const KeyframeEvent& ev) {
+  void handle_keyframe(const KeyframeEvent& ev, Transaction& tx) {
     if (ev.stamp < segment_start_ || !last_kf_) {  // the first keyframe of a segment only opens the chain
       if (ev.stamp >= segment_start_) last_kf_ = ev;
       return;
@@ -197,16 +212,26 @@ class ImuPlugin final : public Plugin {
     if (!initialized_) {
       window_.push_back(link);
       ++links_since_attempt_;
-      return try_initialize();
+      return try_initialize(tx);
     }
-    remember(link, add_factor(link));
-    propagate_into(link);
-    predictor_->rebase(ev.id, ev.stamp);
+    remember(link, add_factor(link, tx));
+    propagate_into(link, tx);
+    rebase_ = {ev.id, ev.stamp};
+  }
+
+  // What reads the graph's new values waits until the transaction is in.
+  void after_submit() {
+    if (handed_over_) {
+      handed_over_ = false;
+      start_predicting();
+    }
+    if (rebase_.first != 0 && predictor_) predictor_->rebase(rebase_.first, rebase_.second);
+    rebase_ = {0, 0};
   }
 
   // Step 3 of the initialization hands this state to the VIO; afterwards every new keyframe starts from the
   // IMU's propagation of velocity and biases (the pose stays the vision's).
-  void propagate_into(const Link& link) {
+  void propagate_into(const Link& link, Transaction& tx) {
     const auto si = ctx_->graph().keyframe(link.i);
     auto sj = ctx_->graph().keyframe(link.j);
     if (!si || !sj) return;
@@ -215,10 +240,10 @@ class ImuPlugin final : public Plugin {
     sj->velocity = e.v;
     sj->accel_bias = si->accel_bias;
     sj->gyro_bias = si->gyro_bias;
-    ctx_->graph().set_keyframe_state(*sj);
+    tx.set_keyframe_state(*sj);
   }
 
-  void try_initialize() {
+  void try_initialize(Transaction& tx) {
     while (window_.size() + 1 > init_keyframes_) window_.pop_front();
     if (window_.size() + 1 < init_keyframes_) return;
     if (attempts_ > 0 && links_since_attempt_ < retry_after_) return;
@@ -247,17 +272,17 @@ class ImuPlugin final : public Plugin {
                                            "; retrying after " + std::to_string(retry_after_) + " more keyframes");
       return;
     }
-    hand_over(r);
+    hand_over(r, tx);
   }
 
-  void hand_over(const InitResult& r) {
-    FactorGraph& g = ctx_->graph();
+  void hand_over(const InitResult& r, Transaction& tx) {
+    const FactorGraph& g = ctx_->graph();
     const Eigen::Vector3d dir = r.gravity.normalized();
     if (!gravity_) {
-      gravity_ = g.add_variable("imu.gravity_direction", {dir.x(), dir.y(), dir.z()},
-                                std::make_shared<ceres::SphereManifold<3>>());
+      gravity_ = tx.add_variable("imu.gravity_direction", {dir.x(), dir.y(), dir.z()},
+                                 std::make_shared<ceres::SphereManifold<3>>());
     } else {
-      g.set_variable_value(*gravity_, {dir.x(), dir.y(), dir.z()});
+      tx.set_variable_value(*gravity_, {dir.x(), dir.y(), dir.z()});
     }
     for (std::size_t k = 0; k <= window_.size(); ++k) {
       auto s = g.keyframe(k < window_.size() ? window_[k].i : window_.back().j);
@@ -265,27 +290,32 @@ class ImuPlugin final : public Plugin {
       s->velocity = r.velocities[k];
       s->accel_bias = r.accel_biases[k];
       s->gyro_bias = r.gyro_biases[k];
-      g.set_keyframe_state(*s);
+      tx.set_keyframe_state(*s);
     }
     for (std::size_t k = 0; k < window_.size(); ++k) {
       Link link{window_[k].i, window_[k].j, std::make_shared<Preintegration>(r.preintegrations[k])};
-      remember(link, add_factor(link));
+      remember(link, add_factor(link, tx));
     }
     initialized_ = true;
+    handed_over_ = true;
     ctx_->diagnostics().count("initialized");
     ctx_->diagnostics().set_health(Health::Ok, "");
-    predictor_ = std::make_shared<PosePredictor>(g, *gravity_, init_.gravity_magnitude, max_extrapolation_);
-    for (const auto& s : samples_) predictor_->add_sample(s);
-    predictor_->rebase(window_.back().j, last_kf_->stamp);
+    rebase_ = {window_.back().j, last_kf_->stamp};
     window_.clear();
+  }
+
+  // Once the initialization's transaction is in: the predictor reads gravity and the keyframes from the graph.
+  void start_predicting() {
+    predictor_ = std::make_shared<PosePredictor>(ctx_->graph(), *gravity_, init_.gravity_magnitude, max_extrapolation_);
+    for (const auto& s : samples_) predictor_->add_sample(s);
     std::shared_ptr<PosePredictor> pred = predictor_;
     ctx_->provide_pose_prediction([pred](Timestamp t) { return pred->predict(t); });
   }
 
-  FactorId add_factor(const Link& link) {
+  FactorId add_factor(const Link& link, Transaction& tx) {
     const auto kf = [](KeyframeId id, StateBlock b) { return VariableRef::keyframe(id, b); };
     using SB = StateBlock;
-    return ctx_->graph().add_factor(
+    return tx.add_factor(
         "imu", std::make_shared<ImuPreintegrationFactor>(link.pre, init_.gravity_magnitude),
         {kf(link.i, SB::Rotation), kf(link.i, SB::Position), kf(link.i, SB::Velocity), kf(link.i, SB::AccelBias),
          kf(link.i, SB::GyroBias), kf(link.j, SB::Rotation), kf(link.j, SB::Position), kf(link.j, SB::Velocity),
@@ -321,6 +351,8 @@ class ImuPlugin final : public Plugin {
   std::deque<FactorRecord> factors_;
   std::optional<VariableId> gravity_;
   std::shared_ptr<PosePredictor> predictor_;
+  bool handed_over_ = false;                        // initialized by the transaction being built
+  std::pair<KeyframeId, Timestamp> rebase_{0, 0};  // the predictor's next base, once that transaction is in
 };
 
 }  // namespace

@@ -2,7 +2,7 @@
 
 namespace lvio::imu {
 
-PosePredictor::PosePredictor(FactorGraph& graph, VariableId gravity, double gravity_magnitude,
+PosePredictor::PosePredictor(const FactorGraph& graph, VariableId gravity, double gravity_magnitude,
                              Timestamp max_extrapolation)
     : graph_(graph), gravity_(gravity), g_(gravity_magnitude), max_extrapolation_(max_extrapolation) {}
 

@@ -13,7 +13,7 @@ namespace lvio::imu {
 
 class PosePredictor {
  public:
-  PosePredictor(FactorGraph& graph, VariableId gravity, double gravity_magnitude, Timestamp max_extrapolation);
+  PosePredictor(const FactorGraph& graph, VariableId gravity, double gravity_magnitude, Timestamp max_extrapolation);
 
   // Propagate from this keyframe from now on; samples before its stamp are dropped.
   void rebase(KeyframeId id, Timestamp stamp);
@@ -22,7 +22,7 @@ class PosePredictor {
   std::optional<Eigen::Isometry3d> predict(Timestamp t) const;
 
  private:
-  FactorGraph& graph_;
+  const FactorGraph& graph_;
   const VariableId gravity_;
   const double g_;
   const Timestamp max_extrapolation_;

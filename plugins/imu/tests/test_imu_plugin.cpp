@@ -73,7 +73,7 @@ class Keyframer final : public Plugin {
   explicit Keyframer(std::vector<Frame>& frames) : frames_(frames) {}
   void configure(PluginContext& ctx, const Params&) override {
     ctx_ = &ctx;
-    ctx.graph().register_family("pose", {});
+    ctx.register_family("pose", {});
     ctx.subscribe("pose", [this](const Measurement& m) {
       const auto T = std::any_cast<Eigen::Isometry3d>(std::get<CustomData>(m.payload).value);
       frames_.push_back({m.stamp, ctx_->predict_pose(m.stamp), T});
@@ -81,12 +81,12 @@ class Keyframer final : public Plugin {
       s.stamp = m.stamp;
       s.set_pose(T);
       if (auto last = ctx_->graph().latest_keyframe()) s.accel_bias = last->accel_bias, s.gyro_bias = last->gyro_bias;
-      const KeyframeId id = ctx_->add_keyframe(s);
-      ctx_->graph().add_factor("pose",
-                               std::make_shared<ceres::AutoDiffCostFunction<PosePrior, 6, 4, 3>>(
-                                   new PosePrior{s.rotation, s.position}),
-                               {VariableRef::keyframe(id, StateBlock::Rotation),
-                                VariableRef::keyframe(id, StateBlock::Position)});
+      Transaction tx = ctx_->transaction();
+      const KeyframeId id = tx.add_keyframe(s);
+      tx.add_factor("pose",
+                    std::make_shared<ceres::AutoDiffCostFunction<PosePrior, 6, 4, 3>>(new PosePrior{s.rotation, s.position}),
+                    {VariableRef::keyframe(id, StateBlock::Rotation), VariableRef::keyframe(id, StateBlock::Position)});
+      ctx_->submit(tx);
       ctx_->report_frame_pose(m.stamp, T);
     });
   }

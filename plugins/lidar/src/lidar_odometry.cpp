@@ -99,6 +99,7 @@ void LidarOdometry::on_scan(Timestamp stamp, const PointCloud& cloud) {
   // A keyframe that came before its scan takes it now; ones the scan has passed get none.
   while (!waiting_.empty() && waiting_.front().stamp < stamp - from_seconds(o_.scan_tolerance)) {
     ctx_.diagnostics().count("keyframes_without_scan");
+    answer_without_scan(waiting_.front().id);
     waiting_.pop_front();
   }
   if (!waiting_.empty() && std::abs(to_seconds(waiting_.front().stamp - stamp)) <= o_.scan_tolerance) {
@@ -129,18 +130,28 @@ void LidarOdometry::on_keyframe(const KeyframeEvent& ev) {
     return attach(ev.id, ev.stamp, scan);
   }
   waiting_.push_back(ev);
+  ctx_.defer_answer(ev.id);  // its sweep has not come yet: the keyframe's solve waits for it
+}
+
+void LidarOdometry::answer_without_scan(KeyframeId id) {
+  Transaction tx = ctx_.transaction();
+  tx.answer(id);
+  ctx_.submit(tx);
 }
 
 void LidarOdometry::attach(KeyframeId id, Timestamp stamp, const Scan& scan) {
   const auto kf = ctx_.graph().keyframe(id);
-  if (!kf) return;  // removed meanwhile
+  if (!kf) return answer_without_scan(id);  // removed meanwhile
   bool deskewed = false;
   const ScanFeatures f = features_of(scan, stamp, &deskewed);
+  Transaction tx = ctx_.transaction();
+  tx.answer(id);
   if (!map_.empty()) {
     ScopedTimer timer(ctx_.diagnostics(), "registration");
     const RegistrationResult reg = register_scan(f, map_, map_poses(), kf->pose(), o_.registration);
-    add_factors(id, reg);
+    add_factors(id, reg, tx);
   }
+  ctx_.submit(tx);
   remember_pose(stamp, kf->pose());
   add_to_map(id, stamp, scan, f, deskewed);
   ctx_.diagnostics().count("keyframes");
@@ -203,14 +214,16 @@ void LidarOdometry::track(const Scan& scan) {
   if (history_.size() == 2)
     s.velocity = (world(history_.back()).translation() - world(history_.front()).translation()) /
                  to_seconds(history_.back().stamp - history_.front().stamp);
-  const KeyframeId id = ctx_.add_keyframe(s);
-  if (!map_.empty()) add_factors(id, reg);
+  Transaction tx = ctx_.transaction();
+  const KeyframeId id = tx.add_keyframe(s);
+  if (!map_.empty()) add_factors(id, reg, tx);
+  ctx_.submit(tx);
   add_to_map(id, scan.stamp, scan, f, deskewed);
   ctx_.diagnostics().count("keyframes");
   ctx_.diagnostics().count("keyframes_made");
 }
 
-void LidarOdometry::add_factors(KeyframeId id, const RegistrationResult& reg) {
+void LidarOdometry::add_factors(KeyframeId id, const RegistrationResult& reg, Transaction& tx) {
   if (reg.correspondences.empty()) {
     ctx_.diagnostics().count("keyframes_without_factors");
     return ctx_.diagnostics().warn("no_matches", "a scan matched nothing in the local map; no lidar factors");
@@ -231,7 +244,7 @@ void LidarOdometry::add_factors(KeyframeId id, const RegistrationResult& reg) {
       // A factor whose information lies along a degenerate direction is softened, so the other sensors decide
       // that direction rather than the few points that happen to see it (the end of a corridor).
       const double weight = std::max(o_.min_degenerate_weight, 1.0 - shares[i]);
-      ctx_.graph().add_factor(
+      tx.add_factor(
           family, std::make_shared<PointToPlaneFactor>(c.point, c.match.plane, sigma / std::sqrt(weight)),
           {VariableRef::keyframe(id, StateBlock::Rotation), VariableRef::keyframe(id, StateBlock::Position),
            VariableRef::keyframe(c.match.map_keyframe, StateBlock::Rotation),

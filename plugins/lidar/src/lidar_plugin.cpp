@@ -100,7 +100,7 @@ void LidarPlugin::configure(PluginContext& ctx, const Params& p) {
     FamilyOptions f;
     f.loss = RobustLoss::Huber;
     f.loss_scale = o.registration.huber / sigma;  // residuals are whitened
-    ctx.graph().register_family(family, f);
+    ctx.register_family(family, f);
   }
   const std::string channel = ctx.channel("lidar");
   odometry_ = std::make_unique<LidarOdometry>(ctx, ctx.calibration(channel).T_body_sensor, o);

@@ -41,33 +41,40 @@ class MotionModelPlugin final : public Plugin {
     backward_sigma_ = p.get_double("backward_sigma");
     report_frames_ = p.get_bool("report_frames");
     FamilyOptions family;
-    ctx.graph().register_family("motion", family);
-    ctx.graph().register_family("nonholonomic", family);
+    ctx.register_family("motion", family);
+    ctx.register_family("nonholonomic", family);
     ctx.subscribe(ctx.channel("clock"), [this](const Measurement& m) { on_clock(m.stamp); });
   }
 
   void on_keyframe(const KeyframeEvent& ev) override {
-    auto& g = ctx_->graph();
-    if (previous_ != 0 && ev.stamp > previous_stamp_) {
-      const double dt = to_seconds(ev.stamp - previous_stamp_);
-      g.add_factor("motion", std::shared_ptr<ceres::CostFunction>(ConstantVelocityFactor::create(dt, accel_noise_)),
-                   {VariableRef::keyframe(previous_, StateBlock::Position),
-                    VariableRef::keyframe(previous_, StateBlock::Velocity),
-                    VariableRef::keyframe(ev.id, StateBlock::Position), VariableRef::keyframe(ev.id, StateBlock::Velocity)});
-      g.add_factor("motion", std::shared_ptr<ceres::CostFunction>(AttitudeRandomWalkFactor::create(dt, gyro_noise_)),
-                   {VariableRef::keyframe(previous_, StateBlock::Rotation),
-                    VariableRef::keyframe(ev.id, StateBlock::Rotation)});
-      ctx_->diagnostics().count("motion_factors");
-    }
-    if (nonholonomic_)
-      g.add_factor("nonholonomic",
-                   std::shared_ptr<ceres::CostFunction>(NonHolonomicFactor::create(lateral_sigma_, vertical_sigma_, backward_sigma_)),
-                   {VariableRef::keyframe(ev.id, StateBlock::Rotation), VariableRef::keyframe(ev.id, StateBlock::Velocity)});
-    previous_ = ev.id;
-    previous_stamp_ = ev.stamp;
+    if (ev.created_by == ctx_->instance_name()) return;  // its factors came with it
+    Transaction tx = ctx_->transaction();
+    link(ev.id, ev.stamp, tx);
+    ctx_->submit(tx);
   }
 
  private:
+  // The motion factors from the previous keyframe to keyframe `id`, and its non-holonomic one.
+  void link(KeyframeId id, Timestamp stamp, Transaction& tx) {
+    if (previous_ != 0 && stamp > previous_stamp_) {
+      const double dt = to_seconds(stamp - previous_stamp_);
+      tx.add_factor("motion", std::shared_ptr<ceres::CostFunction>(ConstantVelocityFactor::create(dt, accel_noise_)),
+                    {VariableRef::keyframe(previous_, StateBlock::Position),
+                     VariableRef::keyframe(previous_, StateBlock::Velocity),
+                    VariableRef::keyframe(id, StateBlock::Position), VariableRef::keyframe(id, StateBlock::Velocity)});
+      tx.add_factor("motion", std::shared_ptr<ceres::CostFunction>(AttitudeRandomWalkFactor::create(dt, gyro_noise_)),
+                    {VariableRef::keyframe(previous_, StateBlock::Rotation),
+                    VariableRef::keyframe(id, StateBlock::Rotation)});
+      ctx_->diagnostics().count("motion_factors");
+    }
+    if (nonholonomic_)
+      tx.add_factor("nonholonomic",
+                   std::shared_ptr<ceres::CostFunction>(NonHolonomicFactor::create(lateral_sigma_, vertical_sigma_, backward_sigma_)),
+                    {VariableRef::keyframe(id, StateBlock::Rotation), VariableRef::keyframe(id, StateBlock::Velocity)});
+    previous_ = id;
+    previous_stamp_ = stamp;
+  }
+
   // Constant velocity from the newest keyframe; the heading follows the velocity once the vehicle moves.
   KeyframeState predict(const std::optional<KeyframeState>& from, Timestamp t) const {
     KeyframeState s;
@@ -90,7 +97,10 @@ class MotionModelPlugin final : public Plugin {
   void on_clock(Timestamp stamp) {
     auto latest = ctx_->graph().latest_keyframe();
     if (create_keyframes_ && (!latest || stamp - latest->stamp >= interval_ - interval_ / 100)) {
-      ctx_->add_keyframe(predict(latest, stamp));
+      Transaction tx = ctx_->transaction();
+      const KeyframeId id = tx.add_keyframe(predict(latest, stamp));
+      link(id, stamp, tx);
+      ctx_->submit(tx);
       latest = ctx_->graph().latest_keyframe();
     }
     if (report_frames_) ctx_->report_frame_pose(stamp, predict(latest, stamp).pose());

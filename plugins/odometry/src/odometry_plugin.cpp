@@ -27,7 +27,7 @@ class OdometryPlugin final : public Plugin {
     keyframe_distance_ = p.get_double("keyframe_distance");
     keyframe_interval_ = from_seconds(p.get_double("keyframe_interval"));
     FamilyOptions family;
-    ctx.graph().register_family("odometry", family);
+    ctx.register_family("odometry", family);
     ctx.subscribe(ctx.channel("odom"), [this](const Measurement& m) { on_odometry(m); });
   }
 
@@ -42,7 +42,9 @@ class OdometryPlugin final : public Plugin {
     if (last_keyframe_ == 0) {
       KeyframeState first;
       first.stamp = m.stamp;
-      last_keyframe_ = ctx_->add_keyframe(first);
+      Transaction tx = ctx_->transaction();
+      last_keyframe_ = tx.add_keyframe(first);
+      ctx_->submit(tx);
       keyframe_stamp_ = m.stamp;
       ctx_->report_frame_pose(m.stamp, first.pose());
       return;
@@ -58,13 +60,15 @@ class OdometryPlugin final : public Plugin {
       KeyframeState s;
       s.stamp = m.stamp;
       s.set_pose(T_world);
-      const KeyframeId id = ctx_->add_keyframe(s);
+      Transaction tx = ctx_->transaction();
+      const KeyframeId id = tx.add_keyframe(s);
       auto cost = std::make_shared<RelativePoseFactor>(since_keyframe_, std::sqrt(var_t_), std::sqrt(var_r_));
-      ctx_->graph().add_factor(
+      tx.add_factor(
           "odometry", cost,
           {VariableRef::keyframe(last_keyframe_, StateBlock::Rotation),
            VariableRef::keyframe(last_keyframe_, StateBlock::Position), VariableRef::keyframe(id, StateBlock::Rotation),
            VariableRef::keyframe(id, StateBlock::Position)});
+      ctx_->submit(tx);
       ctx_->diagnostics().count("keyframes");
       last_keyframe_ = id;
       keyframe_stamp_ = m.stamp;

@@ -81,8 +81,7 @@ std::vector<StereoOdometry::NewPoint> StereoOdometry::new_points(const Features&
 }
 
 void StereoOdometry::observe(Landmark& l, KeyframeId kf, const cv::Point2f& pixel,
-                             const std::optional<StereoMatch>& stereo) {
-  auto& g = ctx_.graph();
+                             const std::optional<StereoMatch>& stereo, Transaction& tx) {
   const std::vector<VariableRef> refs = {
       VariableRef::keyframe(l.host, StateBlock::Rotation), VariableRef::keyframe(l.host, StateBlock::Position),
       VariableRef::keyframe(kf, StateBlock::Rotation), VariableRef::keyframe(kf, StateBlock::Position),
@@ -90,17 +89,18 @@ void StereoOdometry::observe(Landmark& l, KeyframeId kf, const cv::Point2f& pixe
   const Eigen::Vector2d measured = rig_.left.ideal_pixel(rig_.left.unproject({pixel.x, pixel.y}));
   auto left = std::make_shared<ReprojectionFactor>(l.bearing, measured, rig_.left.k(), rig_.T_body_left,
                                                    rig_.T_body_left, o_.sigma_px);
-  l.observations.push_back({kf, g.add_factor("visual", left, refs), false});
+  l.observations.push_back({kf, tx.add_factor("visual", left, refs), false});
   if (stereo && o_.right_factors) {
     auto right = std::make_shared<ReprojectionFactor>(l.bearing, stereo->right_pixel, rig_.right.k(),
                                                       rig_.T_body_left, rig_.T_body_right(), o_.sigma_px);
-    l.observations.push_back({kf, g.add_factor("visual", right, refs), false});
+    l.observations.push_back({kf, tx.add_factor("visual", right, refs), false});
   }
   l.last_keyframe = kf;
   l.last_pixel = pixel;
 }
 
-void StereoOdometry::add_landmark(KeyframeId kf, const Eigen::Isometry3d& T_world_body, const NewPoint& p) {
+void StereoOdometry::add_landmark(KeyframeId kf, const Eigen::Isometry3d& T_world_body, const NewPoint& p,
+                                  Transaction& tx) {
   Landmark l;
   l.host = kf;
   l.bearing = Eigen::Vector3d(p.match.left_normalized.x(), p.match.left_normalized.y(), 1.0);
@@ -109,11 +109,10 @@ void StereoOdometry::add_landmark(KeyframeId kf, const Eigen::Isometry3d& T_worl
   l.descriptor = p.descriptor;
   l.last_keyframe = kf;
   l.last_pixel = p.pixel;
-  auto& g = ctx_.graph();
-  l.variable = g.add_variable("stereo.inverse_depth", {l.inverse_depth});
+  l.variable = tx.add_variable("stereo.inverse_depth", {l.inverse_depth});
   auto cost = std::make_shared<HostStereoFactor>(l.bearing, p.match.right_pixel, rig_.right.k(),
                                                  rig_.T_left_right.inverse(), o_.sigma_px);
-  l.observations.push_back({kf, g.add_factor("visual", cost, {VariableRef::variable(l.variable)}), true});
+  l.observations.push_back({kf, tx.add_factor("visual", cost, {VariableRef::variable(l.variable)}), true});
   tracks_.push_back({map_.add(std::move(l)), p.pixel});
 }
 
@@ -151,13 +150,14 @@ bool StereoOdometry::make_keyframe(Timestamp stamp, const Eigen::Isometry3d& T_w
     return false;
   }
 
-  auto& g = ctx_.graph();
-  const KeyframeId kf = ctx_.add_keyframe(initial_state(stamp, T_world_body));
+  // The keyframe, its observations, its new landmarks and the landmarks leaving the window: one transaction.
+  Transaction tx = ctx_.transaction();
+  const KeyframeId kf = tx.add_keyframe(initial_state(stamp, T_world_body));
   // A restart with nothing to tie it to the earlier keyframes (no IMU prediction) would leave the new segment
   // free to float; holding its first keyframe fixes that gauge at the predicted pose.
   if (restart && !predictor_active_ && !keyframes_.empty()) {
-    g.set_constant(VariableRef::keyframe(kf, StateBlock::Rotation), true);
-    g.set_constant(VariableRef::keyframe(kf, StateBlock::Position), true);
+    tx.set_constant(VariableRef::keyframe(kf, StateBlock::Rotation), true);
+    tx.set_constant(VariableRef::keyframe(kf, StateBlock::Position), true);
   }
   const KeyframeId previous_kf = keyframes_.empty() ? 0 : keyframes_.back();
   keyframes_.push_back(kf);
@@ -171,17 +171,19 @@ bool StereoOdometry::make_keyframe(Timestamp stamp, const Eigen::Isometry3d& T_w
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
     Landmark* l = map_.find(tracks_[i].landmark);
     note_flow(*l, tracks_[i].pixel);
-    observe(*l, kf, tracks_[i].pixel, tracked_stereo[i]);
+    observe(*l, kf, tracks_[i].pixel, tracked_stereo[i], tx);
   }
   for (const auto& [k, id] : refound) {
     Landmark* l = map_.find(id);
     note_flow(*l, f.keypoints[k].pt);
-    observe(*l, kf, f.keypoints[k].pt, std::nullopt);
+    observe(*l, kf, f.keypoints[k].pt, std::nullopt, tx);
     tracks_.push_back({id, f.keypoints[k].pt});
   }
-  for (const NewPoint& p : fresh) add_landmark(kf, T_world_body, p);
+  for (const NewPoint& p : fresh) add_landmark(kf, T_world_body, p, tx);
   ctx_.diagnostics().count("landmarks_created", static_cast<std::int64_t>(fresh.size()));
   ctx_.diagnostics().count("keyframes");
+  prune(tx);
+  ctx_.submit(tx);
 
   auto grid = make_feature_grid(kf, o_.grid_rows, o_.grid_cols, left.cols, left.rows, flows);
   auto m = std::make_shared<Measurement>();
@@ -189,8 +191,6 @@ bool StereoOdometry::make_keyframe(Timestamp stamp, const Eigen::Isometry3d& T_w
   m->channel = ctx_.channel("feature_grid");
   m->payload = CustomData{kFeatureGridType, std::move(grid)};
   ctx_.publish(std::move(m));
-
-  prune();
   return true;
 }
 

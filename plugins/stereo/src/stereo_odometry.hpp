@@ -75,15 +75,16 @@ class StereoOdometry {
                                    const Pyramid& right_pyr);
   // Keypoint index -> landmark, for landmarks of the local map that KLT does not track.
   std::vector<std::pair<std::size_t, LandmarkId>> refind(const Features& f, const Eigen::Isometry3d& T_world_body);
-  void observe(Landmark& l, KeyframeId kf, const cv::Point2f& pixel, const std::optional<StereoMatch>& stereo);
-  void add_landmark(KeyframeId kf, const Eigen::Isometry3d& T_world_body, const NewPoint& p);
+  void observe(Landmark& l, KeyframeId kf, const cv::Point2f& pixel, const std::optional<StereoMatch>& stereo,
+               Transaction& tx);
+  void add_landmark(KeyframeId kf, const Eigen::Isometry3d& T_world_body, const NewPoint& p, Transaction& tx);
   KeyframeState initial_state(Timestamp stamp, const Eigen::Isometry3d& T_world_body) const;
 
   // window.cpp: keeping the graph bounded and the map in step with it.
-  void prune();
-  void refresh_from(const GraphSnapshot& solved);
-  void reject_outliers(const GraphSnapshot& solved);
-  void remove_landmark(LandmarkId id);
+  void prune(Transaction& tx);
+  void refresh_from(const GraphSnapshot& solved, Transaction& tx);
+  void reject_outliers(const GraphSnapshot& solved, Transaction& tx);
+  void remove_landmark(LandmarkId id, Transaction& tx);
   void drop_dead_tracks();
 
   PluginContext& ctx_;

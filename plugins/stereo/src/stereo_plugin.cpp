@@ -83,7 +83,7 @@ void StereoPlugin::configure(PluginContext& ctx, const Params& params) {
   // The residual is in units of sigma, so the kernel's threshold is the pixel threshold over sigma.
   family.loss_scale = params.get_double("huber") / params.get_double("sigma");
   family.marginalize = false;  // the landmarks stay the plugin's: their old hosts are held fixed instead
-  ctx.graph().register_family("visual", family);
+  ctx.register_family("visual", family);
   odometry_ = std::make_unique<StereoOdometry>(ctx, rig_, options_from(params));
   ctx.subscribe(ctx.channel("stereo"), [this](const Measurement& m) { on_images(m); });
 }

@@ -6,9 +6,9 @@
 
 namespace lvio::stereo {
 
-void StereoOdometry::remove_landmark(LandmarkId id) {
+void StereoOdometry::remove_landmark(LandmarkId id, Transaction& tx) {
   // Removing the variable drops its factors too (the graph indexes factors by what they touch).
-  if (const Landmark* l = map_.find(id)) ctx_.graph().remove_variable(l->variable);
+  if (const Landmark* l = map_.find(id)) tx.remove_variable(l->variable);
   map_.erase(id);
   ctx_.diagnostics().count("landmarks_removed");
 }
@@ -20,7 +20,7 @@ void StereoOdometry::drop_dead_tracks() {
   tracks_ = std::move(kept);
 }
 
-void StereoOdometry::prune() {
+void StereoOdometry::prune(Transaction& tx) {
   const auto window = static_cast<std::size_t>(std::max(1, ctx_.graph().settings().window_size));
   while (keyframes_.size() > window) keyframes_.pop_front();
   if (keyframes_.size() < window) return;
@@ -33,10 +33,10 @@ void StereoOdometry::prune() {
   std::vector<LandmarkId> gone;
   for (const auto& [id, l] : map_.all())
     if (!tracked.count(id) && l.last_keyframe < oldest) gone.push_back(id);
-  for (LandmarkId id : gone) remove_landmark(id);
+  for (LandmarkId id : gone) remove_landmark(id, tx);
 }
 
-void StereoOdometry::refresh_from(const GraphSnapshot& solved) {
+void StereoOdometry::refresh_from(const GraphSnapshot& solved, Transaction& tx) {
   std::vector<LandmarkId> gone;
   const double min_inverse_depth = 1.0 / (2 * stereo_.max_depth());
   for (auto& [id, l] : map_.all()) {
@@ -51,7 +51,7 @@ void StereoOdometry::refresh_from(const GraphSnapshot& solved) {
     l.inverse_depth = (*value)[0];
     l.world = LandmarkMap::world_point(l, host->pose(), rig_.T_body_left);
   }
-  for (LandmarkId id : gone) remove_landmark(id);
+  for (LandmarkId id : gone) remove_landmark(id, tx);
   // Frames since the newest keyframe were tracked against its old estimate; move them with it so the constant
   // velocity prediction does not see a jump.
   if (!keyframes_.empty()) {
@@ -65,8 +65,7 @@ void StereoOdometry::refresh_from(const GraphSnapshot& solved) {
 
 // Judged on the costs the solve left (½‖r‖², r in units of sigma_px); a factor the solve did not include (added
 // while it ran) waits for the next one.
-void StereoOdometry::reject_outliers(const GraphSnapshot& solved) {
-  auto& g = ctx_.graph();
+void StereoOdometry::reject_outliers(const GraphSnapshot& solved, Transaction& tx) {
   const std::unordered_set<KeyframeId> window(keyframes_.begin(), keyframes_.end());
   const KeyframeId newest = keyframes_.empty() ? 0 : keyframes_.back();
   const double max_r2 = (o_.max_residual_px / o_.sigma_px) * (o_.max_residual_px / o_.sigma_px);
@@ -85,11 +84,11 @@ void StereoOdometry::reject_outliers(const GraphSnapshot& solved) {
         break;
       }
       if (it->keyframe == newest) untrack.insert(id);
-      g.remove_factor(it->factor);
+      tx.remove_factor(it->factor);
       it = l.observations.erase(it);
     }
   }
-  for (LandmarkId id : gone) remove_landmark(id);
+  for (LandmarkId id : gone) remove_landmark(id, tx);
   if (!untrack.empty()) {
     std::vector<Track> kept;
     for (const Track& tr : tracks_)
@@ -101,8 +100,10 @@ void StereoOdometry::reject_outliers(const GraphSnapshot& solved) {
 
 void StereoOdometry::on_optimized(const GraphSnapshot& solved) {
   ScopedTimer t(ctx_.diagnostics(), "after_solve");
-  refresh_from(solved);
-  reject_outliers(solved);
+  Transaction tx = ctx_.transaction();
+  refresh_from(solved, tx);
+  reject_outliers(solved, tx);
+  ctx_.submit(tx);
 }
 
 }  // namespace lvio::stereo

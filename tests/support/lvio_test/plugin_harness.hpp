@@ -1,8 +1,9 @@
 #pragma once
 // Runs one plugin outside the scheduler: a PluginContext over a real FactorGraph, with keyframe events and the
-// local solve run after each measurement as the core's deterministic mode would (after every plugin handled the
-// keyframe), so tests see fusion_host's sliding-window behaviour without threads.
+// local solve run after each measurement as the core's deterministic mode would (once the plugin has answered for
+// the keyframe), so tests see fusion_host's sliding-window behaviour without threads.
 #include <map>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -40,13 +41,14 @@ class PluginHarness : public PluginContext {
     settle();
     return id;
   }
-  // Workers, then queued keyframe events, then the solve, as the core's deterministic mode orders them.
+  // Workers, then queued keyframe events, then the solve, as the core's deterministic mode orders them. The
+  // solve waits while the plugin owes a deferred answer.
   void settle() {
     for (auto& w : workers_)
       while (w()) {
       }
     for (const KeyframeEvent& ev : std::exchange(own_keyframes_, {})) plugin_.on_keyframe(ev);
-    if (pending_solve_) {
+    if (pending_solve_ && owed_.empty()) {
       pending_solve_ = false;
       OptimizationEvent ev;
       ev.report = graph_.solve_local();
@@ -62,15 +64,22 @@ class PluginHarness : public PluginContext {
     workers_.push_back(std::move(step));
     return [] {};
   }
-  FactorGraph& graph() override { return graph_; }
-  PoseGraph& pose_graph() override { return poses_; }
-  KeyframeId add_keyframe(const KeyframeState& initial) override {
-    pending_solve_ = true;
-    const KeyframeId id = graph_.add_keyframe(initial);
-    poses_.add_node(id, initial.stamp, initial.pose());
-    own_keyframes_.push_back({id, initial.stamp, name_});
-    return id;
+  const FactorGraph& graph() const override { return graph_; }
+  void register_family(const std::string& family, const FamilyOptions& defaults) override {
+    graph_.register_family(family, defaults);
   }
+  Transaction transaction() override { return graph_.transaction(); }
+  void submit(const Transaction& tx) override {
+    graph_.apply(tx);
+    for (KeyframeId k : tx.answers()) owed_.erase(k);
+    for (const KeyframeState& s : tx.keyframes()) {
+      pending_solve_ = true;
+      poses_.add_node(s.id, s.stamp, s.pose());
+      own_keyframes_.push_back({s.id, s.stamp, name_});
+    }
+  }
+  void defer_answer(KeyframeId id) override { owed_.insert(id); }
+  PoseGraph& pose_graph() override { return poses_; }
   void report_frame_pose(Timestamp stamp, const Eigen::Isometry3d& T) override { frame_poses[stamp] = T; }
   void request_global_optimization() override {}
   void provide_pose_prediction(PosePredictor p) override { predictor = std::move(p); }
@@ -85,7 +94,8 @@ class PluginHarness : public PluginContext {
   const std::string& body_frame() const override { return calibration_.body_frame; }
 
   const P& plugin() const { return plugin_; }
-  const FactorGraph& graph() const { return graph_; }
+  FactorGraph& window() { return graph_; }  // the test's own writes
+  const std::set<KeyframeId>& owed() const { return owed_; }
   const WarningLog& warnings() const { return warnings_; }
   const TimingTable& timings() const { return timings_; }
 
@@ -106,6 +116,7 @@ class PluginHarness : public PluginContext {
   std::vector<std::function<bool()>> workers_;
   std::vector<KeyframeEvent> own_keyframes_;
   bool pending_solve_ = false;
+  std::set<KeyframeId> owed_;  // keyframes whose answer the plugin deferred
 };
 
 }  // namespace lvio::test
