@@ -8,15 +8,20 @@ add_library(lvio_core SHARED
   src/window_departures.cpp
   src/window_marginalization.cpp
   src/global_optimizer.cpp
+  src/inline_executor.cpp
   src/measurement.cpp
+  src/pacing.cpp
   src/params.cpp
   src/plugin_loader.cpp
+  src/plugin_slot.cpp
   src/pose_graph.cpp
   src/robust_loss.cpp
   src/scheduler.cpp
   src/solve_trigger.cpp
+  src/stream_merger.cpp
   src/stream_monitor.cpp
   src/system.cpp
+  src/threaded_executor.cpp
   src/trajectory_io.cpp
   src/trajectory_recorder.cpp
   src/transaction.cpp)

@@ -1,7 +1,9 @@
 #pragma once
 // Runs a composed system: merges the sources' streams in timestamp order, dispatches each measurement to its
-// subscribers, and runs plugin threads, the local optimization thread and the global optimization thread. In
-// deterministic mode all of that happens on the calling thread, in a fixed order, so runs are bit-identical.
+// subscribers, applies the plugins' transactions, and runs the local and global solves. In deterministic mode all
+// of that happens on the calling thread, in a fixed order, so runs are bit-identical; otherwise each plugin and
+// each optimizer has a thread. Its parts are in core/src: stream_merger, plugin_slot, solve_trigger, executor
+// (inline_executor, threaded_executor) and pacing.
 #include <functional>
 #include <map>
 #include <memory>
