@@ -4,7 +4,7 @@
 #include <deque>
 
 #include "lvio/relative_pose_factor.hpp"
-#include "lvio/scheduler.hpp"
+#include "lvio/host/scheduler.hpp"
 
 namespace {
 using namespace lvio;

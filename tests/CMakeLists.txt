@@ -18,6 +18,7 @@ add_executable(lvio_core_tests
   test_plugin_loader.cpp
   test_scheduler.cpp
   test_transactions.cpp
+  test_param_table.cpp
   test_stream_monitor.cpp
   test_system.cpp
   test_trajectory_io.cpp
@@ -35,6 +36,12 @@ target_compile_definitions(lvio_core_tests PRIVATE
 add_dependencies(lvio_core_tests lvio_synthetic lvio_odometry lvio_position_prior fusion_host
                  lvio_wrong_abi lvio_throws_on_configure lvio_misnamed lvio_no_entry)
 gtest_discover_tests(lvio_core_tests PROPERTIES TIMEOUT 120)
+
+# The sources' headers compile without the factor graph and Ceres.
+add_executable(lvio_source_api_tests test_source_api.cpp)
+target_link_libraries(lvio_source_api_tests PRIVATE lvio_euroc_reader lvio_kitti_odometry_reader lvio_kitti_raw_reader
+                      GTest::gtest_main)
+gtest_discover_tests(lvio_source_api_tests PROPERTIES TIMEOUT 60)
 
 # Schur-complement marginalization, on Ceres and Eigen alone.
 add_executable(lvio_marginalization_tests test_marginalization.cpp)

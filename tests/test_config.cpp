@@ -5,7 +5,7 @@
 #include <fstream>
 #include <functional>
 
-#include "lvio/config.hpp"
+#include "lvio/host/config.hpp"
 
 namespace fs = std::filesystem;
 using lvio::ConfigError;

@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "lvio/config.hpp"
+#include "lvio/host/config.hpp"
 #include "lvio/plugin.hpp"
 
 namespace lvio::test {

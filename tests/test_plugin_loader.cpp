@@ -2,8 +2,8 @@
 
 #include <cstdlib>
 
-#include "lvio/plugin_loader.hpp"
-#include "lvio/system.hpp"
+#include "lvio/host/plugin_loader.hpp"
+#include "lvio/host/system.hpp"
 
 namespace {
 using lvio::LoadError;

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <thread>
 
-#include "lvio/scheduler.hpp"
+#include "lvio/host/scheduler.hpp"
 #include "test_helpers.hpp"
 
 namespace {

@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "lvio/stream_monitor.hpp"
+#include "stream_monitor.hpp"
 
 namespace {
 using lvio::StreamMonitor;

@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "lvio/system.hpp"
+#include "lvio/host/system.hpp"
 
 namespace {
 using namespace lvio;

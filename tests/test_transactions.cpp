@@ -9,7 +9,7 @@
 #include <set>
 #include <stdexcept>
 
-#include "lvio/scheduler.hpp"
+#include "lvio/host/scheduler.hpp"
 #include "solve_trigger.hpp"
 #include "test_helpers.hpp"
 

@@ -1,4 +1,4 @@
-#include "lvio/config.hpp"
+#include "lvio/host/config.hpp"
 
 #include <yaml-cpp/yaml.h>
 

@@ -9,7 +9,7 @@
 #include <memory>
 #include <vector>
 
-#include "lvio/scheduler.hpp"
+#include "lvio/host/scheduler.hpp"
 #include "plugin_slot.hpp"
 #include "solve_trigger.hpp"
 

@@ -11,7 +11,7 @@
 #include <mutex>
 #include <vector>
 
-#include "lvio/scheduler.hpp"
+#include "lvio/host/scheduler.hpp"
 #include "plugin_slot.hpp"
 
 namespace lvio {

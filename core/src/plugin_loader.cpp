@@ -1,4 +1,4 @@
-#include "lvio/plugin_loader.hpp"
+#include "lvio/host/plugin_loader.hpp"
 
 #include <dlfcn.h>
 

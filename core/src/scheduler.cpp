@@ -3,14 +3,14 @@
 // its pacing (pacing.hpp), and the global optimizer. What is left here is the wiring: a measurement goes to its
 // subscribers, a transaction to the graph, a keyframe to every plugin and to the trigger, a solve's event back to
 // every plugin.
-#include "lvio/scheduler.hpp"
+#include "lvio/host/scheduler.hpp"
 
 #include <mutex>
 #include <set>
 
 #include "executor.hpp"
 #include "global_optimizer.hpp"
-#include "lvio/config.hpp"
+#include "lvio/host/config.hpp"
 #include "stream_merger.hpp"
 #include "trajectory_recorder.hpp"
 

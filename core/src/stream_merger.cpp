@@ -2,7 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
-#include "lvio/config.hpp"
+#include "lvio/host/config.hpp"
 
 namespace lvio {
 

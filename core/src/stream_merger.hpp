@@ -13,7 +13,7 @@
 
 #include "lvio/diagnostics.hpp"
 #include "lvio/plugin.hpp"
-#include "lvio/stream_monitor.hpp"
+#include "stream_monitor.hpp"
 
 namespace lvio {
 

@@ -1,4 +1,4 @@
-#include "lvio/stream_monitor.hpp"
+#include "stream_monitor.hpp"
 
 #include <algorithm>
 

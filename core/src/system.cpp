@@ -1,4 +1,6 @@
-#include "lvio/system.hpp"
+#include "lvio/host/system.hpp"
+
+#include "lvio/param_table.hpp"
 
 #include <filesystem>
 #include <sstream>
@@ -50,39 +52,53 @@ void configuring(const PluginLibrary& lib, const std::string& path, Fn&& fn) {
 
 }  // namespace
 
-std::vector<ParamSpec> System::scheduler_specs() {
-  return {
-      ParamSpec::boolean("deterministic", false, "single-threaded, bit-identical runs (what the tests use)"),
-      ParamSpec::real("rate", 0, "x", "real-time playback rate, 3 = three times faster than recorded; 0 = max", 0),
-      ParamSpec::real("silence_timeout", 1.0, "s", "a channel quiet this long (or 5 periods) is reported silent",
-                      0.001),
-      ParamSpec::integer("queue_capacity", 64, "messages", "pending measurements per plugin in real-time mode", 1,
-                         100000),
-      ParamSpec::real("late_threshold", 0.1, "s", "delay after playback time that counts a measurement as late", 0),
-      ParamSpec::real("max_lag", 0.3, "s",
-                      "as fast as possible (rate 0): a measurement waits until every plugin has handled those older "
-                      "by this much (0: no bound)",
-                      0),
-      ParamSpec::real("solve_wait", 1.0, "s",
-                      "threaded: a keyframe's creator gets its next measurement after that keyframe's solve, or after "
-                      "this long",
-                      0),
-  };
+namespace {
+
+// The scheduler's and the window's settings, bound by name to their parameters; the defaults are the structs'.
+const ParamTable<SchedulerSettings>& scheduler_table() {
+  using S = SchedulerSettings;
+  static const ParamTable<S> table =
+      ParamTable<S>()
+          .boolean("deterministic", &S::deterministic, "single-threaded, bit-identical runs (what the tests use)")
+          .real("rate", &S::rate, "x", "real-time playback rate, 3 = three times faster than recorded; 0 = max", 0)
+          .real("silence_timeout", &S::silence_timeout_s, "s",
+                "a channel quiet this long (or 5 periods) is reported silent", 0.001)
+          .integer("queue_capacity", &S::queue_capacity, "messages", "pending measurements per plugin in real-time mode",
+                   1, 100000)
+          .real("late_threshold", &S::late_threshold_s, "s", "delay after playback time that counts a measurement as late",
+                0)
+          .real("max_lag", &S::max_lag_s, "s",
+                "as fast as possible (rate 0): a measurement waits until every plugin has handled those older by this "
+                "much (0: no bound)",
+                0)
+          .real("solve_wait", &S::solve_wait_s, "s",
+                "longest wait for a keyframe's solve: of its creator, and of the solve for an answer a plugin owes it "
+                "(data time in deterministic runs)",
+                0);
+  return table;
 }
 
-std::vector<ParamSpec> System::graph_specs() {
-  return {
-      ParamSpec::integer("window_size", 10, "keyframes", "keyframes free in the local optimization", 1, 1000),
-      ParamSpec::integer("max_iterations", 10, "", "Levenberg-Marquardt iterations per solve", 1, 1000),
-      ParamSpec::real("function_tolerance", 1e-6, "", "stop a solve when an iteration lowers the cost by less than this fraction",
-                      1e-12, 0.1),
-      ParamSpec::integer("num_threads", 1, "", "Ceres threads per solve (1 in deterministic mode)", 1, 64),
-      ParamSpec::boolean("anchor_first_keyframe", true, "hold the first keyframe's pose fixed (gauge)"),
-      ParamSpec::text("old_keyframes", "fix",
-                      "keyframes leaving the window: held fixed with their factors, or marginalized into a prior",
-                      {"fix", "marginalize"}),
-  };
+const ParamTable<SolverSettings>& graph_table() {
+  using G = SolverSettings;
+  static const ParamTable<G> table =
+      ParamTable<G>()
+          .integer("window_size", &G::window_size, "keyframes", "keyframes free in the local optimization", 1, 1000)
+          .integer("max_iterations", &G::max_iterations, "", "Levenberg-Marquardt iterations per solve", 1, 1000)
+          .real("function_tolerance", &G::function_tolerance, "",
+                "stop a solve when an iteration lowers the cost by less than this fraction", 1e-12, 0.1)
+          .integer("num_threads", &G::num_threads, "", "Ceres threads per solve (1 in deterministic mode)", 1, 64)
+          .boolean("anchor_first_keyframe", &G::anchor_first_keyframe, "hold the first keyframe's pose fixed (gauge)")
+          .choice("old_keyframes", &G::old_keyframes,
+                  "keyframes leaving the window: held fixed with their factors, or marginalized into a prior",
+                  std::vector<std::pair<std::string, OldKeyframes>>{{"fix", OldKeyframes::Fix},
+                                                                    {"marginalize", OldKeyframes::Marginalize}});
+  return table;
 }
+
+}  // namespace
+
+std::vector<ParamSpec> System::scheduler_specs() { return scheduler_table().specs(); }
+std::vector<ParamSpec> System::graph_specs() { return graph_table().specs(); }
 
 std::vector<ParamSpec> System::family_specs() {
   return {
@@ -111,23 +127,13 @@ System::System(ConfigNode config, const SystemOptions& options) : config_(std::m
   const Params out =
       resolve_params(output, {ParamSpec::text("trajectory_from", "", "plugin whose frames are output")}, "output");
 
-  SchedulerSettings ss;
-  ss.deterministic = options.deterministic.value_or(sched.get_bool("deterministic"));
-  ss.rate = options.rate.value_or(sched.get_double("rate"));
-  ss.silence_timeout_s = sched.get_double("silence_timeout");
-  ss.queue_capacity = static_cast<std::size_t>(sched.get_int("queue_capacity"));
-  ss.max_lag_s = sched.get_double("max_lag");
-  ss.solve_wait_s = sched.get_double("solve_wait");
-  ss.late_threshold_s = sched.get_double("late_threshold");
+  SchedulerSettings ss = scheduler_table().fill(sched);
+  if (options.deterministic) ss.deterministic = *options.deterministic;
+  if (options.rate) ss.rate = *options.rate;
   ss.trajectory_from = out.get_string("trajectory_from");
 
-  SolverSettings gs;
-  gs.window_size = static_cast<int>(graph.get_int("window_size"));
-  gs.max_iterations = static_cast<int>(graph.get_int("max_iterations"));
-  gs.function_tolerance = graph.get_double("function_tolerance");
-  gs.num_threads = ss.deterministic ? 1 : static_cast<int>(graph.get_int("num_threads"));
-  gs.anchor_first_keyframe = graph.get_bool("anchor_first_keyframe");
-  gs.old_keyframes = graph.get_string("old_keyframes") == "marginalize" ? OldKeyframes::Marginalize : OldKeyframes::Fix;
+  SolverSettings gs = graph_table().fill(graph);
+  if (ss.deterministic) gs.num_threads = 1;
 
   graph_ = std::make_unique<FactorGraph>(gs);
   pose_graph_ = std::make_unique<PoseGraph>();

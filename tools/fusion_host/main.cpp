@@ -5,8 +5,8 @@
 #include <filesystem>
 
 #include "command_line.hpp"
-#include "lvio/config.hpp"
-#include "lvio/system.hpp"
+#include "lvio/host/config.hpp"
+#include "lvio/host/system.hpp"
 #include "progress_bar.hpp"
 #include "run_outputs.hpp"
 

@@ -3,8 +3,8 @@
 #include <optional>
 #include <string>
 
-#include "lvio/scheduler.hpp"
-#include "lvio/system.hpp"
+#include "lvio/host/scheduler.hpp"
+#include "lvio/host/system.hpp"
 
 namespace lvio::host {
 

@@ -1,4 +1,5 @@
 #pragma once
+#define LVIO_FACTOR_GRAPH_HPP_INCLUDED  // tests/test_source_api.cpp checks that no source includes this
 // The sliding window's estimation problem. Everything that writes it goes through apply(Transaction): plugins
 // submit theirs through PluginContext::submit and see the graph read-only; the single-item methods below are
 // one-item transactions, for the host and tests. The scheduler's optimizer thread calls solve_local(). Every

@@ -4,9 +4,9 @@
 #include <GeographicLib/LocalCartesian.hpp>
 #include <random>
 
-#include "lvio/config.hpp"
-#include "lvio/plugin_loader.hpp"
-#include "lvio/scheduler.hpp"
+#include "lvio/host/config.hpp"
+#include "lvio/host/plugin_loader.hpp"
+#include "lvio/host/scheduler.hpp"
 
 namespace {
 using namespace lvio;
@@ -63,7 +63,9 @@ Outcome run(int outlier_every, const std::string& gps_yaml) {
   ss.anchor_first_keyframe = false;  // the world frame is ENU
   ss.window_size = 30;
   FactorGraph graph(ss);
-  Scheduler sched(graph, SchedulerSettings{});
+  SchedulerSettings deterministic;
+  deterministic.deterministic = true;
+  Scheduler sched(graph, deterministic);
   PluginSpec source_spec;
   source_spec.channels = {{"clock", "custom", ""}, {"gnss", "gnss_fix", ""}};
   sched.add_source("drive", std::make_shared<DriveSource>(outlier_every), source_spec, {});

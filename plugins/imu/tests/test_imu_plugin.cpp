@@ -5,9 +5,9 @@
 
 #include <ceres/autodiff_cost_function.h>
 
-#include "lvio/config.hpp"
-#include "lvio/plugin_loader.hpp"
-#include "lvio/scheduler.hpp"
+#include "lvio/host/config.hpp"
+#include "lvio/host/plugin_loader.hpp"
+#include "lvio/host/scheduler.hpp"
 #include "lvio/so3.hpp"
 #include "synthetic_imu.hpp"
 
@@ -108,7 +108,9 @@ Outcome run(const SyntheticMotion& m, double duration, double gap_from, double g
   Outcome out;
   SolverSettings ss;
   FactorGraph graph(ss);
-  Scheduler sched(graph, SchedulerSettings{});
+  SchedulerSettings deterministic;
+  deterministic.deterministic = true;
+  Scheduler sched(graph, deterministic);
   PluginSpec source_spec;
   source_spec.channels = {{"imu", "imu", ""}, {"pose", "custom", ""}};
   sched.add_source("play", std::make_shared<PlaySource>(m, duration, gap_from, gap_to), source_spec, {});

@@ -2,7 +2,81 @@
 
 #include <opencv2/core.hpp>
 
+#include "lvio/param_table.hpp"
+
 namespace lvio::stereo {
+
+namespace {
+
+// The plugin's parameters, bound by name to the fields they fill; defaults are those of the structs.
+const ParamTable<PluginOptions>& table() {
+  using O = PluginOptions;
+  using F = O&;
+  static const ParamTable<O> t =
+      ParamTable<O>()
+          .real("sigma", [](F o) -> double& { return o.odometry.sigma_px; }, "px",
+                "standard deviation of a visual measurement (residuals are divided by it)", 0.05, 100)
+          .real("huber", &O::huber_px, "px", "Huber threshold of the visual family", 0.01, 1000)
+          .integer<int>("klt_window", [](F o) -> int& { return o.odometry.klt.window; }, "px", "KLT window side", 5, 101)
+          .integer<int>("klt_levels", [](F o) -> int& { return o.odometry.klt.levels; }, "levels",
+                        "KLT pyramid levels above the full image", 0, 8)
+          .integer<int>("klt_iterations", [](F o) -> int& { return o.odometry.klt.iterations; }, "iterations",
+                        "KLT iterations per level", 1, 1000)
+          .real("klt_back_check", [](F o) -> double& { return o.odometry.klt.back_check; }, "px",
+                "largest forward-backward round-trip error", 0.01, 10)
+          .integer<int>("min_tracked", [](F o) -> int& { return o.odometry.min_tracked; }, "points",
+                        "tracking is lost at or below this many verified points", 6, 10000)
+          .integer<int>("keyframe_inliers", [](F o) -> int& { return o.odometry.keyframe_min_inliers; }, "points",
+                        "a keyframe when fewer PnP inliers remain", 1, 100000)
+          .real("keyframe_interval", [](F o) -> double& { return o.odometry.keyframe_max_interval; }, "s",
+                "longest time without a keyframe", 0.01, 3600)
+          .integer<int>("orb_features", [](F o) -> int& { return o.odometry.orb.features; }, "features",
+                        "ORB features per keyframe", 10, 100000)
+          .integer<int>("orb_levels", [](F o) -> int& { return o.odometry.orb.levels; }, "levels", "ORB pyramid levels",
+                        1, 16)
+          .real("orb_scale", [](F o) -> double& { return o.odometry.orb.scale; }, "", "ORB pyramid scale factor", 1.01, 4)
+          .integer<int>("fast_threshold", [](F o) -> int& { return o.odometry.orb.fast_threshold; }, "grey levels",
+                        "FAST threshold", 1, 255)
+          .integer<int>("fast_threshold_min", [](F o) -> int& { return o.odometry.orb.fast_threshold_min; },
+                        "grey levels", "FAST threshold in cells that come up short", 1, 255)
+          .integer<int>("bucket_rows", [](F o) -> int& { return o.odometry.orb.cell_rows; }, "cells",
+                        "rows of the grid ORB features are spread over", 1, 64)
+          .integer<int>("bucket_cols", [](F o) -> int& { return o.odometry.orb.cell_cols; }, "cells",
+                        "columns of the grid ORB features are spread over", 1, 64)
+          .real("min_feature_distance", [](F o) -> double& { return o.odometry.min_feature_distance; }, "px",
+                "spacing between a new feature and a tracked point", 0, 200)
+          .real("epipolar_tolerance", [](F o) -> double& { return o.odometry.stereo.epipolar_tolerance; }, "px",
+                "largest distance of a right match from its epipolar line", 0.01, 50)
+          .real("min_depth", [](F o) -> double& { return o.odometry.stereo.min_depth; }, "m",
+                "nearest triangulated point", 0.01, 1000)
+          .real("max_depth_baselines", [](F o) -> double& { return o.odometry.stereo.max_depth_baselines; },
+                "baselines", "farthest triangulated point", 1, 100000)
+          .real("refind_radius", [](F o) -> double& { return o.odometry.refind_radius; }, "px",
+                "search radius around a lost landmark's projection", 0, 500)
+          .integer<int>("refind_hamming", [](F o) -> int& { return o.odometry.refind_max_hamming; }, "bits",
+                        "largest ORB distance of a re-found landmark", 1, 256)
+          .real("refind_ratio", [](F o) -> double& { return o.odometry.refind_ratio; }, "",
+                "best/second-best distance ratio of a re-found landmark", 0.1, 1)
+          .real("pnp_reprojection", [](F o) -> double& { return o.odometry.pnp.reprojection; }, "px",
+                "PnP RANSAC inlier threshold and outlier cut", 0.1, 1000)
+          .real("pnp_refine", [](F o) -> double& { return o.odometry.pnp.refine_threshold; }, "px",
+                "reprojection error of the points the final PnP refinement uses", 0.1, 100)
+          .integer<int>("pnp_iterations", [](F o) -> int& { return o.odometry.pnp.iterations; }, "iterations",
+                        "PnP RANSAC iterations", 1, 100000)
+          .real("max_residual", [](F o) -> double& { return o.odometry.max_residual_px; }, "px",
+                "observations with a larger residual after a solve are dropped", 0.1, 1000)
+          .boolean("right_factors", [](F o) -> bool& { return o.odometry.right_factors; },
+                   "right-camera factors at every observing keyframe, not only the host")
+          .integer<int>("grid_rows", [](F o) -> int& { return o.odometry.grid_rows; }, "cells",
+                        "rows of the published feature grid", 1, 256)
+          .integer<int>("grid_cols", [](F o) -> int& { return o.odometry.grid_cols; }, "cells",
+                        "columns of the published feature grid", 1, 256)
+          .integer("threads", &O::threads, "threads", "OpenCV threads (the core already runs one thread per plugin)", 1,
+                   64);
+  return t;
+}
+
+}  // namespace
 
 PluginSpec StereoPlugin::spec() {
   PluginSpec s;
@@ -12,79 +86,25 @@ PluginSpec StereoPlugin::spec() {
   s.channels = {{"stereo", "stereo_images", "synchronized left/right grayscale pairs"},
                 {"feature_grid", "custom:lvio.feature_grid",
                  "per keyframe, features matched to the previous keyframe and their mean flow per grid cell", true}};
-  using P = ParamSpec;
-  s.params = {
-      P::real("sigma", 1.0, "px", "standard deviation of a visual measurement (residuals are divided by it)", 0.05, 100),
-      P::real("huber", 1.0, "px", "Huber threshold of the visual family", 0.01, 1000),
-      P::integer("klt_window", 21, "px", "KLT window side", 5, 101),
-      P::integer("klt_levels", 3, "levels", "KLT pyramid levels above the full image", 0, 8),
-      P::integer("klt_iterations", 30, "iterations", "KLT iterations per level", 1, 1000),
-      P::real("klt_back_check", 0.5, "px", "largest forward-backward round-trip error", 0.01, 10),
-      P::integer("min_tracked", 20, "points", "tracking is lost at or below this many verified points", 6, 10000),
-      P::integer("keyframe_inliers", 120, "points", "a keyframe when fewer PnP inliers remain", 1, 100000),
-      P::real("keyframe_interval", 1.0, "s", "longest time without a keyframe", 0.01, 3600),
-      P::integer("orb_features", 500, "features", "ORB features per keyframe", 10, 100000),
-      P::integer("orb_levels", 4, "levels", "ORB pyramid levels", 1, 16),
-      P::real("orb_scale", 1.2, "", "ORB pyramid scale factor", 1.01, 4),
-      P::integer("fast_threshold", 14, "grey levels", "FAST threshold", 1, 255),
-      P::integer("fast_threshold_min", 7, "grey levels", "FAST threshold in cells that come up short", 1, 255),
-      P::integer("bucket_rows", 4, "cells", "rows of the grid ORB features are spread over", 1, 64),
-      P::integer("bucket_cols", 8, "cells", "columns of the grid ORB features are spread over", 1, 64),
-      P::real("min_feature_distance", 12, "px", "spacing between a new feature and a tracked point", 0, 200),
-      P::real("epipolar_tolerance", 1.5, "px", "largest distance of a right match from its epipolar line", 0.01, 50),
-      P::real("min_depth", 0.3, "m", "nearest triangulated point", 0.01, 1000),
-      P::real("max_depth_baselines", 300, "baselines", "farthest triangulated point", 1, 100000),
-      P::real("refind_radius", 15, "px", "search radius around a lost landmark's projection", 0, 500),
-      P::integer("refind_hamming", 50, "bits", "largest ORB distance of a re-found landmark", 1, 256),
-      P::real("refind_ratio", 0.8, "", "best/second-best distance ratio of a re-found landmark", 0.1, 1),
-      P::real("pnp_reprojection", 10, "px", "PnP RANSAC inlier threshold and outlier cut", 0.1, 1000),
-      P::real("pnp_refine", 2.0, "px", "reprojection error of the points the final PnP refinement uses", 0.1, 100),
-      P::integer("pnp_iterations", 100, "iterations", "PnP RANSAC iterations", 1, 100000),
-      P::real("max_residual", 3.0, "px", "observations with a larger residual after a solve are dropped", 0.1, 1000),
-      P::boolean("right_factors", true, "right-camera factors at every observing keyframe, not only the host"),
-      P::integer("grid_rows", 4, "cells", "rows of the published feature grid", 1, 256),
-      P::integer("grid_cols", 12, "cells", "columns of the published feature grid", 1, 256),
-      P::integer("threads", 1, "threads", "OpenCV threads (the core already runs one thread per plugin)", 1, 64),
-  };
+  s.params = table().specs();
   return s;
 }
 
-OdometryOptions options_from(const Params& p) {
-  OdometryOptions o;
-  auto i = [&](const char* n) { return static_cast<int>(p.get_int(n)); };
-  o.sigma_px = p.get_double("sigma");
-  o.klt = {i("klt_window"), i("klt_levels"), i("klt_iterations"), p.get_double("klt_back_check")};
-  o.min_tracked = i("min_tracked");
-  o.keyframe_min_inliers = i("keyframe_inliers");
-  o.keyframe_max_interval = p.get_double("keyframe_interval");
-  o.orb = {i("orb_features"), i("orb_levels"),  p.get_double("orb_scale"), i("fast_threshold"),
-           i("fast_threshold_min"), i("bucket_rows"), i("bucket_cols")};
-  o.min_feature_distance = p.get_double("min_feature_distance");
-  o.stereo = {p.get_double("epipolar_tolerance"), p.get_double("min_depth"), p.get_double("max_depth_baselines")};
-  o.refind_radius = p.get_double("refind_radius");
-  o.refind_max_hamming = i("refind_hamming");
-  o.refind_ratio = p.get_double("refind_ratio");
-  o.pnp.reprojection = p.get_double("pnp_reprojection");
-  o.pnp.iterations = i("pnp_iterations");
-  o.pnp.refine_threshold = p.get_double("pnp_refine");
-  o.max_residual_px = p.get_double("max_residual");
-  o.right_factors = p.get_bool("right_factors");
-  o.grid_rows = i("grid_rows");
-  o.grid_cols = i("grid_cols");
-  return o;
-}
+PluginOptions plugin_options_from(const Params& p) { return table().fill(p); }
+OdometryOptions options_from(const Params& p) { return plugin_options_from(p).odometry; }
 
 void StereoPlugin::configure(PluginContext& ctx, const Params& params) {
   ctx_ = &ctx;
   rig_ = StereoRig::from(ctx.calibration(ctx.channel("stereo")));
-  cv::setNumThreads(static_cast<int>(params.get_int("threads")));
+  const PluginOptions o = plugin_options_from(params);
+  cv::setNumThreads(o.threads);
   FamilyOptions family;
   family.loss = RobustLoss::Huber;
   // The residual is in units of sigma, so the kernel's threshold is the pixel threshold over sigma.
-  family.loss_scale = params.get_double("huber") / params.get_double("sigma");
+  family.loss_scale = o.huber_px / o.odometry.sigma_px;
   family.marginalize = false;  // the landmarks stay the plugin's: their old hosts are held fixed instead
   ctx.register_family("visual", family);
-  odometry_ = std::make_unique<StereoOdometry>(ctx, rig_, options_from(params));
+  odometry_ = std::make_unique<StereoOdometry>(ctx, rig_, o.odometry);
   ctx.subscribe(ctx.channel("stereo"), [this](const Measurement& m) { on_images(m); });
 }
 

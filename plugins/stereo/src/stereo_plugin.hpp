@@ -21,7 +21,14 @@ class StereoPlugin final : public Plugin {
   std::unique_ptr<StereoOdometry> odometry_;
 };
 
-// The options a validated parameter set describes (shared with the tests and the benchmark).
+// Everything the plugin's parameters set: the odometry's options and the plugin's own.
+struct PluginOptions {
+  OdometryOptions odometry;
+  double huber_px = 1.0;  // Huber threshold of the visual family
+  int threads = 1;        // OpenCV threads
+};
+// The options a validated parameter set describes, filled by name (shared with the tests and the benchmark).
+PluginOptions plugin_options_from(const Params& p);
 OdometryOptions options_from(const Params& p);
 
 }  // namespace lvio::stereo

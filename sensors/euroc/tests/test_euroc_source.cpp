@@ -8,7 +8,7 @@
 
 #include "fake_mav0.hpp"
 #include "lvio/euroc/euroc_source.hpp"
-#include "lvio/plugin_loader.hpp"
+#include "lvio/host/plugin_loader.hpp"
 #include "lvio/sensors/dataset_files.hpp"
 #include "lvio_test/source_harness.hpp"
 

@@ -6,7 +6,7 @@
 
 #include "fake_sequence.hpp"
 #include "lvio/kitti_odometry/kitti_odometry_source.hpp"
-#include "lvio/plugin_loader.hpp"
+#include "lvio/host/plugin_loader.hpp"
 #include "lvio/sensors/dataset_files.hpp"
 #include "lvio/trajectory_io.hpp"
 #include "lvio_test/data.hpp"

@@ -1,7 +1,7 @@
 // The plugin library exports the source under its name, with the declared channels and parameters.
 #include <gtest/gtest.h>
 
-#include "lvio/plugin_loader.hpp"
+#include "lvio/host/plugin_loader.hpp"
 
 namespace {
 

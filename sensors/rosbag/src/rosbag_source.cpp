@@ -4,7 +4,7 @@
 #include <iterator>
 #include <memory>
 
-#include "lvio/plugin.hpp"
+#include "lvio/source.hpp"
 #include "lvio/ros1/bag_facts.hpp"
 #include "lvio/ros1/bag_stream.hpp"
 #include "lvio/ros1/calibration_params.hpp"

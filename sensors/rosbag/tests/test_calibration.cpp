@@ -4,7 +4,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "lvio/config.hpp"
+#include "lvio/host/config.hpp"
 #include "lvio/ros1/calibration_params.hpp"
 
 namespace lvio::ros1 {

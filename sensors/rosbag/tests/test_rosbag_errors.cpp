@@ -5,7 +5,7 @@
 #include <fstream>
 
 #include "drive_bag.hpp"
-#include "lvio/plugin_loader.hpp"
+#include "lvio/host/plugin_loader.hpp"
 #include "lvio/ros1/bag_facts.hpp"
 #include "lvio/ros1/bag_stream.hpp"
 #include "lvio/ros1/settings.hpp"

@@ -6,7 +6,7 @@
 #include <set>
 
 #include "drive_bag.hpp"
-#include "lvio/plugin_loader.hpp"
+#include "lvio/host/plugin_loader.hpp"
 #include "lvio/ros1/stamp_order.hpp"
 #include "lvio_test/source_harness.hpp"
 

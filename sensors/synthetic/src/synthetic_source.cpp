@@ -4,7 +4,7 @@
 #include <deque>
 #include <random>
 
-#include "lvio/plugin.hpp"
+#include "lvio/source.hpp"
 #include "lvio/synthetic/messages.hpp"
 
 namespace lvio::synthetic {

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "lvio/config.hpp"
-#include "lvio/plugin.hpp"
+#include "lvio/host/config.hpp"
+#include "lvio/source.hpp"
 
 namespace lvio::test {
 

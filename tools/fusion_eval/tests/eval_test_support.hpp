@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "lvio/plugin.hpp"
+#include "lvio/source.hpp"
 
 namespace lvio::eval::test {
 

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "fusion_eval/types.hpp"
-#include "lvio/plugin.hpp"
+#include "lvio/source.hpp"
 
 namespace lvio::eval {
 

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "lvio/plugin.hpp"
+#include "lvio/source.hpp"
 #include "lvio/trajectory_io.hpp"
 
 namespace lvio::eval {

@@ -7,7 +7,7 @@
 #include "lvio/euroc/data_csv.hpp"
 #include "lvio/euroc/sensor_yaml.hpp"
 #include "lvio/euroc/stereo_pairs.hpp"
-#include "lvio/plugin.hpp"
+#include "lvio/source.hpp"
 
 namespace lvio::euroc {
 

@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "lvio/kitti_odometry/sequence_files.hpp"
-#include "lvio/plugin.hpp"
+#include "lvio/source.hpp"
 
 namespace lvio::kitti_odometry {
 

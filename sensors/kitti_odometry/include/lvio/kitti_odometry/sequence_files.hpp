@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "lvio/plugin.hpp"
+#include "lvio/source.hpp"
 
 namespace lvio::kitti_odometry {
 

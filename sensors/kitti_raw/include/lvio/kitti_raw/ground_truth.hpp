@@ -7,7 +7,7 @@
 
 #include "lvio/diagnostics.hpp"
 #include "lvio/kitti_raw/drive.hpp"
-#include "lvio/plugin.hpp"
+#include "lvio/source.hpp"
 
 namespace lvio::kitti_raw {
 

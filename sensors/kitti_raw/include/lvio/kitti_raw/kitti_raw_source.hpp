@@ -3,7 +3,7 @@
 #include <memory>
 
 #include "lvio/kitti_raw/drive.hpp"
-#include "lvio/plugin.hpp"
+#include "lvio/source.hpp"
 
 namespace lvio::kitti_raw {
 

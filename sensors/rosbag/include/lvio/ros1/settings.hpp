@@ -2,7 +2,7 @@
 // The rosbag source's parameters: what `fusion_host --describe rosbag` prints, and their validated values.
 #include <string>
 
-#include "lvio/plugin.hpp"
+#include "lvio/source.hpp"
 
 namespace lvio::ros1 {
 

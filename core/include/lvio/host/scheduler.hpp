@@ -19,7 +19,7 @@
 namespace lvio {
 
 struct SchedulerSettings {
-  bool deterministic = true;
+  bool deterministic = false;  // threaded; the tests and --deterministic ask for the inline executor
   double rate = 0;                  // real-time playback rate (3 = three times faster); 0 = as fast as possible
   double silence_timeout_s = 1.0;   // a channel silent this long (or 5 periods) gets a warning
   std::size_t queue_capacity = 64;  // pending measurements per plugin before real-time playback drops the oldest

@@ -6,10 +6,10 @@
 #include <string>
 #include <vector>
 
-#include "lvio/config.hpp"
+#include "lvio/host/config.hpp"
 #include "lvio/factor_graph.hpp"
-#include "lvio/plugin_loader.hpp"
-#include "lvio/scheduler.hpp"
+#include "lvio/host/plugin_loader.hpp"
+#include "lvio/host/scheduler.hpp"
 
 namespace lvio {
 
