@@ -109,7 +109,7 @@ TEST_F(FusionHost, DescribePrintsParametersWithDefaultsAndUnits) {
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("synthetic (source"), std::string::npos);
   EXPECT_NE(r.output.find("duration (number) default 60 s, range [0.1, 36000]"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("odom [custom:synthetic.pose_delta]"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("odom [custom:lvio.odometry_increment]"), std::string::npos) << r.output;
 }
 
 }  // namespace

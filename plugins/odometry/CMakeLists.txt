@@ -1,5 +1,4 @@
 lvio_add_plugin(NAME odometry SOURCES src/odometry_plugin.cpp)
-target_link_libraries(lvio_odometry PRIVATE lvio::synthetic_messages)
 
 if(LVIO_BUILD_TESTS)
   add_executable(test_odometry_factor tests/test_relative_pose_factor.cpp)

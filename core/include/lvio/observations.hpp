@@ -1,6 +1,7 @@
 #pragma once
-// Payloads that plugins publish for each other (PluginContext::publish), as CustomData with a fixed type name.
-// They live in core so a producer and a consumer agree on the layout without linking each other.
+// Payloads shared between sources and plugins, or published by plugins for each other, as CustomData with a
+// fixed type name. They live in core so a producer and a consumer agree on the layout without linking each other.
+#include <Eigen/Geometry>
 #include <vector>
 
 #include "lvio/keyframe_state.hpp"
@@ -15,5 +16,14 @@ struct FeatureGrid {
   std::vector<float> count, mean_flow_x, mean_flow_y;
 };
 inline constexpr const char* kFeatureGridType = "lvio.feature_grid";
+
+// Body-frame motion since the previous message, like a wheel-odometry or scan-matching increment, with the
+// standard deviations of one increment.
+struct OdometryIncrement {
+  Eigen::Isometry3d delta = Eigen::Isometry3d::Identity();
+  double sigma_translation = 0.05;  // m
+  double sigma_rotation = 0.005;    // rad
+};
+inline constexpr const char* kOdometryIncrementType = "lvio.odometry_increment";
 
 }  // namespace lvio

@@ -4,7 +4,7 @@
 
 #include "lvio/plugin.hpp"
 #include "lvio/relative_pose_factor.hpp"
-#include "lvio/synthetic/messages.hpp"
+#include "lvio/observations.hpp"
 
 namespace lvio::odometry {
 namespace {
@@ -14,7 +14,7 @@ class OdometryPlugin final : public Plugin {
   static PluginSpec spec() {
     PluginSpec s;
     s.description = "Keyframes and relative pose factors from odometry increments.";
-    s.channels = {{"odom", "custom:" + std::string(synthetic::PoseDelta::kType), "body-frame motion increments"}};
+    s.channels = {{"odom", "custom:" + std::string(kOdometryIncrementType), "body-frame motion increments"}};
     s.params = {
         ParamSpec::real("keyframe_distance", 2.0, "m", "distance travelled that triggers a keyframe", 0.01, 1000),
         ParamSpec::real("keyframe_interval", 1.0, "s", "time that triggers a keyframe when moving slowly", 0.01, 3600),
@@ -34,7 +34,7 @@ class OdometryPlugin final : public Plugin {
  private:
   void on_odometry(const Measurement& m) {
     const auto& data = std::get<CustomData>(m.payload);
-    const auto* delta = std::any_cast<synthetic::PoseDelta>(&data.value);
+    const auto* delta = std::any_cast<OdometryIncrement>(&data.value);
     if (!delta) {
       ctx_->diagnostics().warn("payload", "ignoring a message of type '" + data.type + "' on the odometry channel");
       return;

@@ -5,6 +5,7 @@
 #include <random>
 
 #include "lvio/source.hpp"
+#include "lvio/observations.hpp"
 #include "lvio/synthetic/messages.hpp"
 
 namespace lvio::synthetic {
@@ -41,7 +42,7 @@ class SyntheticSource final : public Source {
   static PluginSpec spec() {
     PluginSpec s;
     s.description = "Seeded synthetic drive: odometry increments and position fixes with exact ground truth.";
-    s.channels = {{"odom", "custom:" + std::string(PoseDelta::kType), "body-frame motion since the last message"},
+    s.channels = {{"odom", "custom:" + std::string(kOdometryIncrementType), "body-frame motion since the last message"},
                   {"fix", "custom:" + std::string(PositionFix::kType), "absolute position in the world frame"}};
     s.params = {
         ParamSpec::real("duration", 60, "s", "length of the drive", 0.1, 36000),
@@ -90,11 +91,11 @@ class SyntheticSource final : public Source {
       const Eigen::Isometry3d T = pose_at(t, speed, turn);
       truth_.push_back({stamp, T});
       if (!in_span(p.get_doubles("odom_blackout"), t)) {
-        PoseDelta d;
+        OdometryIncrement d;
         d.delta = perturb(last_emitted.inverse() * T, noise3(st), noise3(sr));
         d.sigma_translation = std::max(st, 1e-4);
         d.sigma_rotation = std::max(sr, 1e-5);
-        queue_.push_back(std::make_shared<Measurement>(Measurement{stamp, odom, CustomData{PoseDelta::kType, d}}));
+        queue_.push_back(std::make_shared<Measurement>(Measurement{stamp, odom, CustomData{kOdometryIncrementType, d}}));
         last_emitted = T;
       }
       if (i % fix_every == 0 && !in_span(p.get_doubles("fix_blackout"), t)) {
