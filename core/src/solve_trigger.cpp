@@ -82,33 +82,22 @@ void SolveTrigger::close() {
 }
 
 std::vector<SolveTrigger::Owner> SolveTrigger::expire_data(Timestamp stamp, double wait_s) {
-  std::vector<Owner> expired;
-  bool moved;
-  {
-    std::lock_guard lock(m_);
-    const Timestamp horizon = stamp - from_seconds(wait_s);
-    for (auto& [id, o] : open_) {
-      if (o.stamp >= horizon) break;  // keyframes are opened in stamp order
-      for (auto& [who, a] : o.answers)
-        if (a != Answer::Done) {
-          a = Answer::Done;
-          expired.push_back(who);
-        }
-    }
-    moved = advance();
-  }
-  notify(moved);
-  return expired;
+  const Timestamp horizon = stamp - from_seconds(wait_s);
+  return expire([&](const Open& o) { return o.stamp < horizon; });
 }
 
 std::vector<SolveTrigger::Owner> SolveTrigger::expire_wall(Clock::time_point now, double wait_s) {
+  const auto wait = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(wait_s));
+  return expire([&](const Open& o) { return o.opened + wait <= now; });
+}
+
+std::vector<SolveTrigger::Owner> SolveTrigger::expire(const std::function<bool(const Open&)>& due) {
   std::vector<Owner> expired;
   bool moved;
   {
     std::lock_guard lock(m_);
-    const auto wait = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(wait_s));
     for (auto& [id, o] : open_) {
-      if (o.opened + wait > now) continue;
+      if (!due(o)) continue;
       for (auto& [who, a] : o.answers)
         if (a != Answer::Done) {
           a = Answer::Done;
@@ -132,11 +121,6 @@ SolveTrigger::Clock::time_point SolveTrigger::next_wall_deadline(double wait_s) 
 KeyframeId SolveTrigger::ready_through() const {
   std::lock_guard lock(m_);
   return ready_through_;
-}
-
-bool SolveTrigger::waiting(KeyframeId id) const {
-  std::lock_guard lock(m_);
-  return open_.count(id) > 0;
 }
 
 bool SolveTrigger::advance() {

@@ -44,7 +44,6 @@ class SolveTrigger {
 
   // The newest keyframe whose answers, and those of every older keyframe, are all in (0: none yet).
   KeyframeId ready_through() const;
-  bool waiting(KeyframeId id) const;  // opened and not yet ready
 
  private:
   enum class Answer { Pending, Deferred, Done };
@@ -53,6 +52,8 @@ class SolveTrigger {
     Clock::time_point opened{};
     std::map<Owner, Answer> answers;
   };
+  // Marks every owed answer of the open keyframes `due` accepts as expired; who owed them.
+  std::vector<Owner> expire(const std::function<bool(const Open&)>& due);
   // Drops keyframes from the front whose answers are all in; true when the frontier moved. Lock held.
   bool advance();
   void notify(bool moved);
