@@ -14,6 +14,7 @@ add_library(lvio_core SHARED
   src/params.cpp
   src/plugin_loader.cpp
   src/plugin_slot.cpp
+  src/pose_history.cpp
   src/pose_graph.cpp
   src/robust_loss.cpp
   src/scheduler.cpp

@@ -14,12 +14,7 @@ void TrajectoryRecorder::report(const std::string& plugin, Timestamp stamp, cons
     main_last_ = stamp;
     while (!frames_.empty() && frames_.back().fill_in && frames_.back().stamp >= stamp) frames_.pop_back();
   }
-  Frame f{stamp, 0, T_world_body, T_world_body, fill_in};
-  if (kf) {
-    f.keyframe = kf->id;
-    f.relative = kf->pose().inverse() * T_world_body;
-  }
-  frames_.push_back(f);
+  frames_.push_back({stamp, KeyframeRelativePose(T_world_body, kf), fill_in});
 }
 
 std::size_t TrajectoryRecorder::frame_count() const {
@@ -35,9 +30,9 @@ std::vector<StampedPose> TrajectoryRecorder::trajectory() const {
   }
   std::vector<StampedPose> out;
   out.reserve(frames.size());
-  for (const Frame& f : frames) {
-    const auto kf = f.keyframe ? graph_.keyframe(f.keyframe) : std::nullopt;
-    out.push_back({f.stamp, kf ? Eigen::Isometry3d(kf->pose() * f.relative) : f.absolute});
+  for (Frame& f : frames) {
+    f.pose.follow(graph_);
+    out.push_back({f.stamp, f.pose.pose()});
   }
   return out;
 }

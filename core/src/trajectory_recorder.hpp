@@ -8,6 +8,7 @@
 
 #include "lvio/factor_graph.hpp"
 #include "lvio/plugin.hpp"
+#include "lvio/pose_history.hpp"
 
 namespace lvio {
 
@@ -22,10 +23,8 @@ class TrajectoryRecorder {
  private:
   struct Frame {
     Timestamp stamp;
-    KeyframeId keyframe;         // 0: none existed yet
-    Eigen::Isometry3d relative;  // T_keyframe_frame
-    Eigen::Isometry3d absolute;  // as reported, used if the keyframe is gone
-    bool fill_in;                // from another plugin than from_
+    KeyframeRelativePose pose;  // as reported if its keyframe is gone
+    bool fill_in;               // from another plugin than from_
   };
   const FactorGraph& graph_;
   mutable std::mutex mutex_;

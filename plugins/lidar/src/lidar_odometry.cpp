@@ -15,16 +15,10 @@ LidarOdometry::LidarOdometry(PluginContext& ctx, const Eigen::Isometry3d& T_body
 
 std::optional<Eigen::Isometry3d> LidarOdometry::predict(Timestamp t) const {
   if (auto p = ctx_.predict_pose(t)) return p;
-  if (history_.empty()) {
-    const auto kf = ctx_.graph().latest_keyframe();
-    return kf ? std::optional<Eigen::Isometry3d>(kf->pose()) : std::nullopt;
-  }
-  const Eigen::Isometry3d last = world(history_.back());
-  if (history_.size() < 2 || history_.back().stamp == history_.front().stamp) return last;
-  const Eigen::Isometry3d delta = world(history_.front()).inverse() * last;
-  const double fraction =
-      to_seconds(t - history_.back().stamp) / to_seconds(history_.back().stamp - history_.front().stamp);
-  return last * scaled_motion(delta, fraction);
+  history_.follow(ctx_.graph());
+  if (auto p = history_.predict(t)) return p;
+  const auto kf = ctx_.graph().latest_keyframe();
+  return kf ? std::optional<Eigen::Isometry3d>(kf->pose()) : std::nullopt;
 }
 
 SweepMotion LidarOdometry::sweep_motion(Timestamp reference) const {
@@ -35,9 +29,10 @@ SweepMotion LidarOdometry::sweep_motion(Timestamp reference) const {
   double span = kSpan;
   if (!before || !at) {  // no IMU: constant velocity between the last two poses this plugin knows
     if (history_.size() < 2) return {};
-    before = world(history_.front());
-    at = world(history_.back());
-    span = to_seconds(history_.back().stamp - history_.front().stamp);
+    history_.follow(ctx_.graph());
+    before = history_.previous().pose;
+    at = history_.last().pose;
+    span = to_seconds(history_.last().stamp - history_.previous().stamp);
     if (span <= 0) return {};
   }
   const Eigen::Isometry3d delta = before->inverse() * *at;  // the motion over `span`, ending at the reference
@@ -76,16 +71,8 @@ std::vector<Eigen::Isometry3d> LidarOdometry::map_poses() const {
   return poses;
 }
 
-Eigen::Isometry3d LidarOdometry::world(const PoseRecord& r) const {
-  const auto kf = r.anchor ? ctx_.graph().keyframe(r.anchor) : std::nullopt;
-  return kf ? Eigen::Isometry3d(kf->pose() * r.T_anchor_body) : r.T_anchor_body;
-}
-
 void LidarOdometry::remember_pose(Timestamp t, const Eigen::Isometry3d& T) {
-  if (!history_.empty() && history_.back().stamp >= t) history_.clear();  // time went back: start over
-  const auto kf = ctx_.graph().latest_keyframe();
-  history_.push_back({t, kf ? kf->id : 0, kf ? Eigen::Isometry3d(kf->pose().inverse() * T) : T});
-  while (history_.size() > 2) history_.pop_front();
+  history_.remember(t, KeyframeRelativePose(T, ctx_.graph().latest_keyframe()));
   redeskew_map();
 }
 
@@ -211,9 +198,8 @@ void LidarOdometry::track(const Scan& scan) {
   KeyframeState s = latest.value_or(KeyframeState{});
   s.stamp = scan.stamp;
   s.set_pose(T);
-  if (history_.size() == 2)
-    s.velocity = (world(history_.back()).translation() - world(history_.front()).translation()) /
-                 to_seconds(history_.back().stamp - history_.front().stamp);
+  history_.follow(ctx_.graph());
+  if (history_.size() == 2) s.velocity = history_.velocity();
   Transaction tx = ctx_.transaction();
   const KeyframeId id = tx.add_keyframe(s);
   if (!map_.empty()) add_factors(id, reg, tx);

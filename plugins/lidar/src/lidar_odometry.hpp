@@ -9,6 +9,7 @@
 
 #include "local_map.hpp"
 #include "lvio/plugin.hpp"
+#include "lvio/pose_history.hpp"
 #include "scan_features.hpp"
 #include "scan_registration.hpp"
 
@@ -69,15 +70,10 @@ class LidarOdometry {
   LocalMap map_;
   std::deque<Scan> scans_;                 // recent scans not yet attached
   std::deque<KeyframeEvent> waiting_;      // keyframes whose scan has not arrived
-  // The last two body poses this plugin estimated, for constant-velocity prediction and deskew without an IMU.
-  // Held relative to the keyframe newest at the time, so they follow the window's corrections.
-  struct PoseRecord {
-    Timestamp stamp;
-    KeyframeId anchor;  // 0: none
-    Eigen::Isometry3d T_anchor_body;
-  };
-  Eigen::Isometry3d world(const PoseRecord& r) const;
-  std::deque<PoseRecord> history_;
+  // The last two body poses this plugin estimated, for constant-velocity prediction and deskew without an IMU;
+  // relative to the keyframe newest at the time, so they follow the window's corrections. Mutable: reading it
+  // first brings it up to the graph's keyframes.
+  mutable PoseHistory history_;
   std::optional<Timestamp> first_scan_;
   std::optional<Timestamp> last_clock_;
   bool filling_in_ = false;  // when_idle: making keyframes while the idle clock is silent

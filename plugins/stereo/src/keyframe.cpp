@@ -12,11 +12,10 @@ KeyframeState StereoOdometry::initial_state(Timestamp stamp, const Eigen::Isomet
   KeyframeState s;
   s.stamp = stamp;
   s.set_pose(T_world_body);
-  if (frames_.size() >= 2) {
-    const FramePose& a = frames_[frames_.size() - 2];
-    const FramePose& b = frames_.back();
-    const double dt = to_seconds(b.stamp - a.stamp);
-    if (dt > 0) s.velocity = (b.T_world_body.translation() - a.T_world_body.translation()) / dt;
+  if (!history_.empty()) {  // from the frame before this one
+    const StampedPose a = history_.last();
+    const double dt = to_seconds(stamp - a.stamp);
+    if (dt > 0) s.velocity = (T_world_body.translation() - a.pose.translation()) / dt;
   }
   // The IMU plugin owns the biases; a new keyframe starts from the newest estimate.
   if (const auto latest = ctx_.graph().latest_keyframe()) {
@@ -163,6 +162,7 @@ bool StereoOdometry::make_keyframe(Timestamp stamp, const Eigen::Isometry3d& T_w
   keyframes_.push_back(kf);
   last_keyframe_stamp_ = stamp;
   last_keyframe_pose_ = T_world_body;
+  history_.reanchor(kf, T_world_body);
 
   std::vector<FlowMatch> flows;
   auto note_flow = [&](const Landmark& l, const cv::Point2f& now) {

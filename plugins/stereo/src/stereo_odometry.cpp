@@ -14,21 +14,12 @@ Eigen::Isometry3d StereoOdometry::predict(Timestamp stamp, bool* from_predictor)
     // The predictor integrates from the last keyframe, up to a second back; only its motion since the last
     // frame is used, on that frame's verified pose, so the IMU noise of one frame interval enters, not of a second
     // (on the simulated drive the absolute prediction was off by up to 1.5 degrees and lost every KLT track).
-    if (!frames_.empty())
-      if (auto p_last = ctx_.predict_pose(frames_.back().stamp))
-        return frames_.back().T_world_body * p_last->inverse() * *p;
+    if (!history_.empty())
+      if (auto p_last = ctx_.predict_pose(history_.last().stamp)) return history_.last().pose * p_last->inverse() * *p;
     return *p;
   }
   *from_predictor = false;
-  if (frames_.empty()) return Eigen::Isometry3d::Identity();
-  const FramePose& b = frames_.back();
-  if (frames_.size() < 2) return b.T_world_body;
-  // Constant velocity in the body frame: the last frame-to-frame motion, scaled to this frame's interval.
-  const FramePose& a = frames_[frames_.size() - 2];
-  const double span = to_seconds(b.stamp - a.stamp);
-  if (span <= 0) return b.T_world_body;
-  const double s = to_seconds(stamp - b.stamp) / span;
-  return b.T_world_body * scaled_motion(a.T_world_body.inverse() * b.T_world_body, s);
+  return history_.predict(stamp).value_or(Eigen::Isometry3d::Identity());
 }
 
 void StereoOdometry::track(const Pyramid& pyramid, const Eigen::Isometry3d& T_world_body_pred) {
@@ -77,9 +68,12 @@ std::optional<Eigen::Isometry3d> StereoOdometry::verify(const Eigen::Isometry3d&
   return r->T_world_cam * rig_.T_body_left.inverse();
 }
 
+// Relative to the newest keyframe as this plugin's map knows it, so that the frames move with it when a solve does;
+// a new keyframe takes the earlier frames along (make_keyframe), so they move together and keep the motion tracking
+// measured.
 void StereoOdometry::remember(Timestamp stamp, const Eigen::Isometry3d& T_world_body) {
-  frames_.push_back({stamp, T_world_body});
-  while (frames_.size() > 3) frames_.pop_front();
+  history_.remember(stamp, keyframes_.empty() ? KeyframeRelativePose(T_world_body, std::nullopt)
+                                              : KeyframeRelativePose(T_world_body, keyframes_.back(), last_keyframe_pose_));
 }
 
 void StereoOdometry::lose_tracking(Timestamp stamp, const char* why) {
@@ -106,7 +100,6 @@ void StereoOdometry::on_frame(Timestamp stamp, const cv::Mat& left, const cv::Ma
       lose_tracking(stamp, verified ? "too few PnP inliers" : "too few tracked points");
     }
   }
-  remember(stamp, T);
   if (!initialized_) {
     // A restart keyframe at the predicted pose; without a predictor the new segment is its own gauge.
     initialized_ = make_keyframe(stamp, T, pyramid, left, right, true);
@@ -114,6 +107,7 @@ void StereoOdometry::on_frame(Timestamp stamp, const cv::Mat& left, const cv::Ma
              to_seconds(stamp - last_keyframe_stamp_) >= o_.keyframe_max_interval - 1e-3) {
     make_keyframe(stamp, T, pyramid, left, right, false);
   }
+  remember(stamp, T);
   ctx_.report_frame_pose(stamp, T);
   previous_ = std::move(pyramid);
 }

@@ -11,6 +11,7 @@
 #include "klt_tracker.hpp"
 #include "landmark_map.hpp"
 #include "lvio/plugin.hpp"
+#include "lvio/pose_history.hpp"
 #include "pose_verifier.hpp"
 #include "stereo_matcher.hpp"
 
@@ -50,10 +51,6 @@ class StereoOdometry {
   struct Track {
     LandmarkId landmark;
     cv::Point2f pixel;
-  };
-  struct FramePose {
-    Timestamp stamp;
-    Eigen::Isometry3d T_world_body;
   };
   struct NewPoint {
     cv::Point2f pixel;
@@ -97,10 +94,10 @@ class StereoOdometry {
   LandmarkMap map_;
   std::vector<Track> tracks_;
   Pyramid previous_;
-  std::deque<FramePose> frames_;      // the last few reported poses, for constant velocity and keyframe velocity
+  PoseHistory history_;               // the last two reported poses: constant velocity and keyframe velocity
   std::deque<KeyframeId> keyframes_;  // this plugin's keyframes, oldest first
   Timestamp last_keyframe_stamp_ = 0;
-  Eigen::Isometry3d last_keyframe_pose_ = Eigen::Isometry3d::Identity();  // as the frames_ poses were computed
+  Eigen::Isometry3d last_keyframe_pose_ = Eigen::Isometry3d::Identity();  // as of the last solve this plugin saw
   bool initialized_ = false;
   bool predictor_active_ = false;  // another plugin (the IMU) predicted this frame's pose
   int last_inliers_ = 0;

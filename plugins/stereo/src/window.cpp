@@ -52,15 +52,10 @@ void StereoOdometry::refresh_from(const GraphSnapshot& solved, Transaction& tx) 
     l.world = LandmarkMap::world_point(l, host->pose(), rig_.T_body_left);
   }
   for (LandmarkId id : gone) remove_landmark(id, tx);
-  // Frames since the newest keyframe were tracked against its old estimate; move them with it so the constant
-  // velocity prediction does not see a jump.
-  if (!keyframes_.empty()) {
-    if (const KeyframeState* newest = solved.keyframe(keyframes_.back())) {
-      const Eigen::Isometry3d correction = newest->pose() * last_keyframe_pose_.inverse();
-      for (FramePose& f : frames_) f.T_world_body = correction * f.T_world_body;
-      last_keyframe_pose_ = newest->pose();
-    }
-  }
+  // The frames since were tracked against the keyframes' old estimates, as the landmarks were: both move now.
+  history_.follow(solved);
+  if (!keyframes_.empty())
+    if (const KeyframeState* newest = solved.keyframe(keyframes_.back())) last_keyframe_pose_ = newest->pose();
 }
 
 // Judged on the costs the solve left (½‖r‖², r in units of sigma_px); a factor the solve did not include (added
