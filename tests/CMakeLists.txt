@@ -10,6 +10,11 @@ foreach(name ${_faults})
                                                 CXX_VISIBILITY_PRESET hidden)
   math(EXPR _i "${_i} + 1")
 endforeach()
+# A synthetic loop closure, for the test that a global correction moves the window (vio_run.sh global_follow).
+add_library(lvio_loop_jolt MODULE plugins/loop_jolt.cpp)
+target_link_libraries(lvio_loop_jolt PRIVATE lvio::core)
+set_target_properties(lvio_loop_jolt PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${LVIO_TEST_PLUGIN_DIR}
+                                              CXX_VISIBILITY_PRESET hidden)
 file(WRITE ${LVIO_TEST_PLUGIN_DIR}/liblvio_corrupt.so "this is not an ELF file\n")
 
 add_executable(lvio_core_tests
@@ -67,7 +72,7 @@ set_tests_properties(sim_pipeline PROPERTIES TIMEOUT 600)
 
 # Odometry end to end (issues 4 and 5): configs/*.yaml on simulated and real data, scored by fusion_eval.
 foreach(case sim_k00 sim_faults kitti_raw_0013 kitti_odometry_0013 euroc lidar_sim_k00 lidar_sim_faults
-        lidar_kitti_raw_0013)
+        lidar_kitti_raw_0013 global_follow)
   set(name vio_${case})
   if(case MATCHES "^lidar_")
     set(name ${case})
@@ -77,6 +82,7 @@ foreach(case sim_k00 sim_faults kitti_raw_0013 kitti_odometry_0013 euroc lidar_s
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/vio ${case})
   set_tests_properties(${name} PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
 endforeach()
+set_tests_properties(vio_global_follow PROPERTIES ENVIRONMENT LVIO_PLUGIN_PATH=${LVIO_TEST_PLUGIN_DIR})
 # The lidar runs are compared with the stereo+IMU runs of the same data.
 set_tests_properties(vio_sim_k00 PROPERTIES FIXTURES_SETUP k00_stereo_imu)
 set_tests_properties(vio_kitti_raw_0013 PROPERTIES FIXTURES_SETUP drive0013_stereo_imu)

@@ -94,8 +94,9 @@ std::size_t FactorGraph::keyframe_count() const {
   return impl_->keyframes.size();
 }
 
-void FactorGraph::correct_keyframes(const std::map<KeyframeId, Eigen::Isometry3d>& corrected) {
-  if (corrected.empty()) return;
+void FactorGraph::correct_keyframes(const std::map<KeyframeId, Eigen::Isometry3d>& corrected,
+                                    const std::optional<Eigen::Isometry3d>& newer) {
+  if (corrected.empty() && !newer) return;
   std::lock_guard solve_lock(impl_->solve_mutex);  // a local solve running now would write the old window back
   std::lock_guard lock(impl_->mutex);
   for (const auto& [id, T] : corrected)
@@ -107,8 +108,9 @@ void FactorGraph::correct_keyframes(const std::map<KeyframeId, Eigen::Isometry3d
   };
   std::map<KeyframeId, Eigen::Isometry3d> corrections;  // C with T_new = C·T_old, per keyframe moved
   for (const auto& [id, T] : corrected) corrections[id] = T * pose_of(impl_->keyframes.at(id)).pose().inverse();
-  const Eigen::Isometry3d rigid = corrections.rbegin()->second;
-  for (auto it = impl_->keyframes.upper_bound(corrected.rbegin()->first); it != impl_->keyframes.end(); ++it)
+  const Eigen::Isometry3d rigid = newer ? *newer : corrections.rbegin()->second;
+  const KeyframeId newest = corrected.empty() ? 0 : corrected.rbegin()->first;
+  for (auto it = impl_->keyframes.upper_bound(newest); it != impl_->keyframes.end(); ++it)
     corrections[it->first] = rigid;
   for (const auto& [id, C] : corrections) {
     auto& e = impl_->keyframes.at(id);

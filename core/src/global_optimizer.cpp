@@ -22,6 +22,11 @@ void GlobalOptimizer::keyframe_added(KeyframeId id, const KeyframeState& initial
   });
 }
 
+void GlobalOptimizer::request(WindowMotion window) {
+  std::lock_guard lock(m_);
+  follow_ = follow_ || window == WindowMotion::Follow;
+}
+
 void GlobalOptimizer::window_solved(const SolveReport& local) {
   std::lock_guard lock(m_);
   for (const WindowDeparture& d : local.departures) {
@@ -43,28 +48,36 @@ void GlobalOptimizer::window_solved(const SolveReport& local) {
   }
 }
 
-void GlobalOptimizer::tie_window() {
+std::optional<std::pair<KeyframeId, Eigen::Isometry3d>> GlobalOptimizer::tie_window(bool free) {
   for (const auto& [kf, factor] : provisional_) poses_.remove_factor(factor);
   provisional_.clear();
   const std::vector<KeyframeState> all = graph_.keyframes();
   const KeyframeState* prev = nullptr;
+  std::optional<std::pair<KeyframeId, Eigen::Isometry3d>> newest;
   for (const KeyframeState& s : all) {
     if (s.id < newest_departed_) continue;
     if (!poses_.has_node(s.id)) continue;
     poses_.set_pose(s.id, s.pose());
-    if (s.id > newest_departed_) poses_.set_fixed(s.id, true);  // the window owns these
+    if (s.id > newest_departed_) {
+      poses_.set_fixed(s.id, !free || s.id == anchor_);
+      newest.emplace(s.id, s.pose());
+    }
     if (prev && s.id > newest_departed_)
       provisional_[s.id] = poses_.add_relative(kWindowFamily, prev->id, s.id, prev->pose().inverse() * s.pose(),
                                                default_departure_information());
     prev = &s;
   }
+  return newest;
 }
 
 SolveReport GlobalOptimizer::solve() {
   KeyframeId departed = 0;
+  bool follow = false;
+  std::optional<std::pair<KeyframeId, Eigen::Isometry3d>> newest;  // the window's newest keyframe, as tied
   {
     std::lock_guard lock(m_);
-    tie_window();
+    follow = std::exchange(follow_, false);
+    newest = tie_window(follow);
     departed = newest_departed_;
   }
   // Unlocked: the local window goes on sliding meanwhile; what departs now moves with the window below.
@@ -79,17 +92,23 @@ SolveReport GlobalOptimizer::solve() {
   report.families = r.families;
   report.message = r.message;
   if (!r.ran) return report;
-  // The keyframes behind the window take the solution; the window follows the newest of them rigidly.
+  // The keyframes behind the window take the solution.
   std::map<KeyframeId, Eigen::Isometry3d> moved;
   for (const auto& [id, T] : r.corrected)
     if (id <= departed) moved.emplace(id, T);
-  if (moved.empty()) return report;
-  // The window held still in this solve; its newest keyframe, at its own pose, keeps every window keyframe put.
-  if (const auto newest = graph_.latest_keyframe(); newest && newest->id > moved.rbegin()->first)
-    moved.emplace(newest->id, newest->pose());
-  graph_.correct_keyframes(moved);
+  std::optional<Eigen::Isometry3d> window;  // Follow: how the window moves, as its newest keyframe did in the solve
+  if (follow && newest && r.corrected.count(newest->first))
+    window = r.corrected.at(newest->first) * newest->second.inverse();
+  else if (const auto latest = graph_.latest_keyframe(); latest && !moved.empty() && latest->id > moved.rbegin()->first)
+    moved.emplace(latest->id, latest->pose());  // Hold: the newest keyframe, at its own pose, keeps the window put
+  if (moved.empty() && !window) return report;
+  // The window went on sliding meanwhile; it moves as it is now, under the graph's lock.
+  graph_.correct_keyframes(moved, window);
   report.snapshot = graph_.snapshot();
   for (const auto& [id, T] : moved) report.free_keyframes.push_back(id);
+  if (window)
+    for (const auto& [id, s] : report.snapshot->keyframes)
+      if (id > departed && !moved.count(id)) report.free_keyframes.push_back(id);
   return report;
 }
 

@@ -55,7 +55,7 @@ class SlotHost {
   virtual void defer_answer(PluginSlot& from, KeyframeId id) = 0;
   virtual std::function<void()> wake_function(Worker& worker) = 0;
   virtual void report_frame_pose(PluginSlot& from, Timestamp stamp, const Eigen::Isometry3d& T) = 0;
-  virtual void request_global() = 0;
+  virtual void request_global(WindowMotion window) = 0;
   virtual void provide_pose_prediction(PosePredictor predictor) = 0;
   virtual std::optional<Eigen::Isometry3d> predict_pose(Timestamp stamp) const = 0;
   virtual void publish(PluginSlot& from, MeasurementPtr m) = 0;
@@ -82,7 +82,7 @@ class PluginSlot final : public PluginContext {
   void report_frame_pose(Timestamp stamp, const Eigen::Isometry3d& T) override {
     host_.report_frame_pose(*this, stamp, T);
   }
-  void request_global_optimization() override { host_.request_global(); }
+  void request_global_optimization(WindowMotion window = WindowMotion::Hold) override { host_.request_global(window); }
   void provide_pose_prediction(PosePredictor p) override { host_.provide_pose_prediction(std::move(p)); }
   std::optional<Eigen::Isometry3d> predict_pose(Timestamp stamp) const override { return host_.predict_pose(stamp); }
   void publish(MeasurementPtr m) override;

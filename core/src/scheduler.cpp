@@ -53,7 +53,10 @@ struct Scheduler::Impl final : SlotHost {
   void report_frame_pose(PluginSlot& from, Timestamp stamp, const Eigen::Isometry3d& T) override {
     recorder.report(from.instance_name(), stamp, T);
   }
-  void request_global() override { executor->request_solve(true); }
+  void request_global(WindowMotion window) override {
+    global_optimizer.request(window);
+    executor->request_solve(true);
+  }
   void provide_pose_prediction(PosePredictor p) override {
     auto next = p ? std::make_shared<const PosePredictor>(std::move(p)) : nullptr;
     std::lock_guard lock(predictor_m);

@@ -9,7 +9,8 @@
 # stereo+IMU), kitti_odometry_0013 (drive_0013 laid out as an odometry sequence), euroc (real EuRoC V1_01 start);
 # lidar_sim_k00 (lidar+IMU, and stereo+lidar+IMU against vio_sim_k00's stereo+IMU run), lidar_sim_faults (a lidar-
 # degenerate corridor, a blind camera), lidar_kitti_raw_0013 (real drive_0013: lidar+IMU, stereo+lidar+IMU against
-# vio_kitti_raw_0013's stereo+IMU, lidar alone as an odometry sequence).
+# vio_kitti_raw_0013's stereo+IMU, lidar alone as an odometry sequence); global_follow (a synthetic loop closure
+# moves the window: stereo+lidar+IMU with and without it).
 set -euo pipefail
 bin="$1" src="$2" work="$3" case="$4"
 data="${LVIO_DATA_DIR:-$src/../shared/data}"
@@ -96,6 +97,19 @@ case "$case" in
     "${score[@]}" --config "$src/configs/sim_stereo_lidar_imu.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
       --out "$work/k00_stereo_lidar_imu" --kitti --baseline "$work/k00_stereo_imu" \
       --check 'kitti_t_pct<=0.8' --check 'kitti_t_pct<baseline_kitti_t_pct' --check 'counter:imu.initialized>=1'
+    ;;
+  global_follow)
+    # A synthetic loop closure 12 s in displaces the current keyframe by 2 m (tests/integration/loop_jolt.yaml):
+    # the window, its landmarks and the lidar map must move with it, and tracking go on from there without a jump.
+    need "$data/kitti_odometry/poses/00.txt"
+    sim follow --frames 250
+    "${score[@]}" --config "$src/configs/sim_stereo_lidar_imu.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
+      --out "$work/follow_plain" --check 'frames==250'
+    "${score[@]}" --config "$src/tests/integration/loop_jolt.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
+      --out "$work/follow_loop" --check 'frames==250' --check 'counter:loop_jolt.loops==1' \
+      --check 'counter:stereo.tracking_losses==0'
+    /usr/bin/python3 "$src/tests/integration/check_follow.py" "$work/follow_loop/trajectory.tum" \
+      "$work/follow_plain/trajectory.tum" --after 12 --min-shift 1.5 --max-step 0.2 --max-drift 0.3
     ;;
   lidar_sim_faults)
     # 10 s of featureless walled corridor from 10 s (two turns and a climb): the estimate must not run off along

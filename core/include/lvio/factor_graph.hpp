@@ -147,8 +147,10 @@ class FactorGraph {
   void remove_factor(FactorId id);
 
   // A global correction: the given keyframes take the given poses (their velocities turn with them), and every
-  // newer keyframe moves rigidly with the newest of them, so the window follows without a jump.
-  void correct_keyframes(const std::map<KeyframeId, Eigen::Isometry3d>& corrected);
+  // newer keyframe moves rigidly, by `newer` (T_new = newer·T_old) if given, else as the newest of them did, so
+  // the window follows without a jump. With nothing in `corrected`, `newer` moves every keyframe.
+  void correct_keyframes(const std::map<KeyframeId, Eigen::Isometry3d>& corrected,
+                         const std::optional<Eigen::Isometry3d>& newer = std::nullopt);
 
   std::optional<KeyframeState> keyframe(KeyframeId id) const;
   std::optional<KeyframeState> latest_keyframe() const;

@@ -31,6 +31,12 @@ struct OptimizationEvent {
   SolveReport report;
 };
 
+// How a global solve treats the local window. Hold: the window's estimate stands and the past bends onto it (GPS,
+// whose fixes the window already fuses). Follow: the window is free in the solve and then moves rigidly with its
+// newest keyframe's solution, its landmarks and maps with it (a loop closing on the current place corrects the
+// window's drift too); a rigid move leaves every local factor's residual as it was.
+enum class WindowMotion { Hold, Follow };
+
 // The body pose T_world_body at a stamp, as one plugin (the IMU, once initialized) can predict it for others.
 using PosePredictor = std::function<std::optional<Eigen::Isometry3d>(Timestamp)>;
 
@@ -66,11 +72,12 @@ class PluginContext {
   // scheduler.solve_wait for it: of data time in deterministic runs, of wall time in threaded ones.
   virtual void defer_answer(KeyframeId id) = 0;
   // The keyframe pose graph, for global factors (GPS positions, loops) on any keyframe: its nodes are the
-  // keyframes, and request_global_optimization() solves it and moves the window with the solution.
+  // keyframes, and request_global_optimization() solves it and moves the keyframes with the solution. Requests
+  // that come while one is pending are merged; Follow wins over Hold.
   virtual PoseGraph& pose_graph() = 0;
   // One output pose per processed frame; stored relative to the newest keyframe so it follows later corrections.
   virtual void report_frame_pose(Timestamp stamp, const Eigen::Isometry3d& T_world_body) = 0;
-  virtual void request_global_optimization() = 0;
+  virtual void request_global_optimization(WindowMotion window = WindowMotion::Hold) = 0;
   // Motion prediction shared between plugins without them knowing each other: the latest provider wins, nullptr
   // withdraws. The predictor runs on the asking plugin's thread, so it must guard its own state.
   virtual void provide_pose_prediction(PosePredictor predictor) = 0;

@@ -81,7 +81,7 @@ class PluginHarness : public PluginContext {
   void defer_answer(KeyframeId id) override { owed_.insert(id); }
   PoseGraph& pose_graph() override { return poses_; }
   void report_frame_pose(Timestamp stamp, const Eigen::Isometry3d& T) override { frame_poses[stamp] = T; }
-  void request_global_optimization() override {}
+  void request_global_optimization(WindowMotion = WindowMotion::Hold) override {}
   void provide_pose_prediction(PosePredictor p) override { predictor = std::move(p); }
   std::optional<Eigen::Isometry3d> predict_pose(Timestamp stamp) const override {
     return predictor ? predictor(stamp) : std::nullopt;
