@@ -16,7 +16,8 @@
 
 namespace lvio {
 
-inline constexpr std::uint32_t kAbiVersion = 4;
+// 5: request_global_optimization(WindowMotion).
+inline constexpr std::uint32_t kAbiVersion = 5;
 
 enum class PluginKind : std::uint32_t { Plugin = 1, Source = 2 };
 const char* plugin_kind_name(PluginKind k);
