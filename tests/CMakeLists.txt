@@ -64,6 +64,11 @@ add_test(NAME out_of_tree_plugin
                  ${CMAKE_CURRENT_BINARY_DIR}/out_of_tree)
 set_tests_properties(out_of_tree_plugin PROPERTIES TIMEOUT 600)
 
+# Every plugin's README parameter table says what the plugin declares (names, defaults, units).
+add_test(NAME readme_params
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/integration/check_readme_params.py
+                 ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
+
 # The demo's pipeline (fusion_sim -> kitti_raw -> fusion_host -> fusion_eval) on a short simulated drive.
 add_test(NAME sim_pipeline
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/sim_pipeline.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}

@@ -6,6 +6,7 @@
 //
 //   const ParamTable<KltOptions> table = ParamTable<KltOptions>()
 //       .integer("klt_window", [](KltOptions& o) -> int& { return o.window; }, "px", "KLT window side", 5, 101);
+#include <Eigen/Core>
 #include <functional>
 #include <optional>
 #include <stdexcept>
@@ -74,6 +75,20 @@ class ParamTable {
     return *this;
   }
 
+  // A 3-vector field, written [x, y, z]; fill() throws ConfigError naming the parameter unless it has 3 numbers.
+  ParamTable& vector3(std::string name, Field<Eigen::Vector3d> field, std::string unit, std::string description) {
+    const Eigen::Vector3d def = field(defaults_);
+    specs_.push_back(ParamSpec::reals(name, "[" + format_number(def.x()) + ", " + format_number(def.y()) + ", " +
+                                                format_number(def.z()) + "]",
+                                      std::move(unit), std::move(description)));
+    fills_.push_back([name, field](S& s, const Params& p) {
+      const std::vector<double>& v = p.get_doubles(name);
+      if (v.size() != 3) throw ConfigError(p.where(name) + ": expected 3 numbers [x, y, z], got " + std::to_string(v.size()));
+      field(s) = Eigen::Vector3d(v[0], v[1], v[2]);
+    });
+    return *this;
+  }
+
   // The same for a field that is a direct member: `&Options::rate`.
   ParamTable& boolean(std::string name, bool S::*member, std::string description) {
     return boolean(std::move(name), at(member), std::move(description));
@@ -90,6 +105,9 @@ class ParamTable {
   ParamTable& text(std::string name, std::string S::*member, std::string description,
                    std::vector<std::string> choices = {}) {
     return text(std::move(name), at(member), std::move(description), std::move(choices));
+  }
+  ParamTable& vector3(std::string name, Eigen::Vector3d S::*member, std::string unit, std::string description) {
+    return vector3(std::move(name), at(member), std::move(unit), std::move(description));
   }
   template <class T>
   ParamTable& choice(std::string name, T S::*member, std::string description,

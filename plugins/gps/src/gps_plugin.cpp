@@ -8,17 +8,50 @@
 
 #include "gps_position_factor.hpp"
 #include "spike_filter.hpp"
+#include "lvio/param_table.hpp"
 #include "lvio/plugin.hpp"
 
 namespace lvio::gps {
 namespace {
 
-GnssStatus parse_status(const std::string& s) {
-  if (s == "sbas") return GnssStatus::Sbas;
-  if (s == "dgps") return GnssStatus::Dgps;
-  if (s == "rtk_float") return GnssStatus::RtkFloat;
-  if (s == "rtk_fixed") return GnssStatus::RtkFixed;
-  return GnssStatus::Single;
+struct GpsOptions {
+  GnssStatus min_status = GnssStatus::Single;
+  double covariance_floor = 1.0;    // m²
+  double max_time_offset = 0.1;     // s
+  double gate_chi2 = 16.27;         // chi² with 3 dof, p = 0.001
+  double prediction_sigma = 2.0;    // m
+  double prediction_growth = 3.0;   // m/s
+  std::int64_t gate_after = 20;     // fixes
+  std::int64_t max_rejections = 10; // fixes
+  double align_distance = 10.0;     // m
+  std::int64_t global_every = 50;   // fixes
+  double max_speed = 40.0;          // m/s
+};
+
+const ParamTable<GpsOptions>& table() {
+  using O = GpsOptions;
+  static const ParamTable<O> t =
+      ParamTable<O>()
+          .choice("min_status", &O::min_status, "weakest fix status used",
+                  std::vector<std::pair<std::string, GnssStatus>>{{"single", GnssStatus::Single},
+                                                                  {"sbas", GnssStatus::Sbas},
+                                                                  {"dgps", GnssStatus::Dgps},
+                                                                  {"rtk_float", GnssStatus::RtkFloat},
+                                                                  {"rtk_fixed", GnssStatus::RtkFixed}})
+          .real("covariance_floor", &O::covariance_floor, "m²", "smallest variance per axis trusted", 0, 1e6)
+          .real("max_time_offset", &O::max_time_offset, "s", "largest fix-to-keyframe time difference", 0, 10)
+          .real("gate_chi2", &O::gate_chi2, "", "innovation gate, chi² with 3 dof (16.27: p = 0.001)", 0.1, 1e9)
+          .real("prediction_sigma", &O::prediction_sigma, "m", "uncertainty of the predicted position in the gate", 0.01, 1e4)
+          .real("prediction_growth", &O::prediction_growth, "m/s", "growth of that uncertainty since the last accepted fix",
+                0, 1e4)
+          .integer("gate_after", &O::gate_after, "fixes",
+                   "fixes accepted without the gate at the start and after a reset, while the estimate settles", 0, 1000000)
+          .integer("max_rejections", &O::max_rejections, "fixes", "consecutive rejections before the gate resets", 1, 1000000)
+          .real("align_distance", &O::align_distance, "m", "travel before the world-to-ENU yaw is estimated", 0, 1e5)
+          .integer("global_every", &O::global_every, "fixes", "request a global optimization this often", 1, 1000000)
+          .real("max_speed", &O::max_speed, "m/s", "fastest the vehicle moves; a fix beyond reach of both neighbours is a spike",
+                0.1, 1000);
+  return t;
 }
 
 class GpsPlugin final : public Plugin {
@@ -27,43 +60,15 @@ class GpsPlugin final : public Plugin {
     PluginSpec s;
     s.description = "GNSS position factors in local ENU with an outlier gate and world-to-ENU alignment.";
     s.channels = {{"gnss", "gnss_fix", "GNSS fixes with covariance and status"}};
-    s.params = {
-        ParamSpec::text("min_status", "single", "weakest fix status used",
-                        {"single", "sbas", "dgps", "rtk_float", "rtk_fixed"}),
-        ParamSpec::real("covariance_floor", 1.0, "m²", "smallest variance per axis trusted", 0, 1e6),
-        ParamSpec::real("max_time_offset", 0.1, "s", "largest fix-to-keyframe time difference", 0, 10),
-        ParamSpec::real("gate_chi2", 16.27, "", "innovation gate, chi² with 3 dof (16.27: p = 0.001)", 0.1, 1e9),
-        ParamSpec::real("prediction_sigma", 2.0, "m", "uncertainty of the predicted position in the gate", 0.01,
-                        1e4),
-        ParamSpec::real("prediction_growth", 3.0, "m/s", "growth of that uncertainty since the last accepted fix", 0,
-                        1e4),
-        ParamSpec::integer("gate_after", 20, "fixes",
-                           "fixes accepted without the gate at the start and after a reset, while the estimate settles",
-                           0, 1000000),
-        ParamSpec::integer("max_rejections", 10, "fixes", "consecutive rejections before the gate resets", 1,
-                           1000000),
-        ParamSpec::real("align_distance", 10.0, "m", "travel before the world-to-ENU yaw is estimated", 0, 1e5),
-        ParamSpec::integer("global_every", 50, "fixes", "request a global optimization this often", 1, 1000000),
-        ParamSpec::real("max_speed", 40.0, "m/s", "fastest the vehicle moves; a fix beyond reach of both neighbours is a spike",
-                        0.1, 1000),
-    };
+    s.params = table().specs();
     return s;
   }
 
   void configure(PluginContext& ctx, const Params& p) override {
     ctx_ = &ctx;
-    min_status_ = parse_status(p.get_string("min_status"));
-    floor_ = p.get_double("covariance_floor");
-    max_offset_ = from_seconds(p.get_double("max_time_offset"));
-    gate_ = p.get_double("gate_chi2");
-    prediction_sigma_ = p.get_double("prediction_sigma");
-    prediction_growth_ = p.get_double("prediction_growth");
-    gate_after_ = p.get_int("gate_after");
-    ungated_left_ = gate_after_;
-    max_rejections_ = p.get_int("max_rejections");
-    align_distance_ = p.get_double("align_distance");
-    global_every_ = p.get_int("global_every");
-    spikes_.emplace(p.get_double("max_speed"));
+    o_ = table().fill(p);
+    ungated_left_ = o_.gate_after;
+    spikes_.emplace(o_.max_speed);
     FamilyOptions family;
     family.loss = RobustLoss::Huber;
     family.loss_scale = 3.0;
@@ -96,14 +101,14 @@ class GpsPlugin final : public Plugin {
 
   void on_fix(const Measurement& m) {
     const auto& f = std::get<GnssFix>(m.payload);
-    if (f.status < min_status_) return ctx_->diagnostics().count("rejected_status");
+    if (f.status < o_.min_status) return ctx_->diagnostics().count("rejected_status");
     if (!origin_) {
       origin_.emplace(f.latitude_deg, f.longitude_deg, f.altitude_m);
       ctx_->diagnostics().count("origin_set");
     }
     Fix fix{m.stamp, Eigen::Vector3d::Zero(), f.covariance_enu};
     origin_->Forward(f.latitude_deg, f.longitude_deg, f.altitude_m, fix.enu.x(), fix.enu.y(), fix.enu.z());
-    for (int k = 0; k < 3; ++k) fix.cov(k, k) = std::max(fix.cov(k, k), floor_);
+    for (int k = 0; k < 3; ++k) fix.cov(k, k) = std::max(fix.cov(k, k), o_.covariance_floor);
     const std::size_t spikes_before = spikes_->spikes();
     for (const auto& good : spikes_->push(fix)) pending_.push_back(good);
     ctx_->diagnostics().count("rejected_spike", static_cast<std::int64_t>(spikes_->spikes() - spikes_before));
@@ -118,7 +123,7 @@ class GpsPlugin final : public Plugin {
       const KeyframeEvent* best = nullptr;
       for (const auto& kf : keyframes_)
         if (!best || std::llabs(kf.stamp - f.stamp) < std::llabs(best->stamp - f.stamp)) best = &kf;
-      if (std::llabs(best->stamp - f.stamp) <= max_offset_) {
+      if (std::llabs(best->stamp - f.stamp) <= from_seconds(o_.max_time_offset)) {
         use({f, best->id, to_seconds(f.stamp - best->stamp)});
       } else {
         ctx_->diagnostics().count("unmatched");
@@ -141,7 +146,7 @@ class GpsPlugin final : public Plugin {
     }
     if (!aligned_) {
       waiting_.push_back(m);
-      if ((m.fix.enu - waiting_.front().fix.enu).norm() < align_distance_) return;
+      if ((m.fix.enu - waiting_.front().fix.enu).norm() < o_.align_distance) return;
       initialise_alignment();
       for (const auto& w : waiting_) add(w);
       waiting_.clear();
@@ -180,22 +185,22 @@ class GpsPlugin final : public Plugin {
     const Eigen::Vector3d r = m.fix.enu - predicted;
     // The prediction is only as good as the time since a fix last corrected it, so the gate widens meanwhile
     // and a rejected outlier cannot lock the gate against the good fixes after it.
-    const double sigma = prediction_sigma_ + prediction_growth_ * to_seconds(m.fix.stamp - last_accepted_);
+    const double sigma = o_.prediction_sigma + o_.prediction_growth * to_seconds(m.fix.stamp - last_accepted_);
     const Eigen::Matrix3d S = m.fix.cov + sigma * sigma * Eigen::Matrix3d::Identity();
     const double d2 = r.dot(S.ldlt().solve(r));
-    if (d2 <= gate_) {
+    if (d2 <= o_.gate_chi2) {
       rejected_in_a_row_ = 0;
       return true;
     }
     ctx_->diagnostics().count("rejected_gate");
-    if (++rejected_in_a_row_ < max_rejections_) return false;
+    if (++rejected_in_a_row_ < o_.max_rejections) return false;
     // Either the fixes or the estimate went wrong for a while. Rejecting forever would leave the estimate to
     // drift, so the fixes get the benefit of the doubt until the estimate has settled on them again.
     ctx_->diagnostics().warn("gate_reset", "GPS gate reset after " + std::to_string(rejected_in_a_row_) +
                                                " rejected fixes in a row at t=" + std::to_string(to_seconds(m.fix.stamp)));
     ctx_->diagnostics().count("gate_resets");
     rejected_in_a_row_ = 0;
-    ungated_left_ = gate_after_ - 1;
+    ungated_left_ = o_.gate_after - 1;
     return true;
   }
 
@@ -217,15 +222,14 @@ class GpsPlugin final : public Plugin {
     }
     ctx_->diagnostics().count("accepted");
     last_accepted_ = m.fix.stamp;
-    if (++accepted_ % global_every_ == 0) ctx_->request_global_optimization();
+    if (++accepted_ % o_.global_every == 0) ctx_->request_global_optimization();
   }
 
   PluginContext* ctx_ = nullptr;
-  GnssStatus min_status_ = GnssStatus::Single;
-  double floor_ = 1, gate_ = 16.27, prediction_sigma_ = 2, prediction_growth_ = 3, align_distance_ = 10;
-  Timestamp max_offset_ = 0, last_accepted_ = 0;
-  std::int64_t gate_after_ = 20, max_rejections_ = 10, global_every_ = 50, accepted_ = 0, rejected_in_a_row_ = 0;
-  std::int64_t ungated_left_ = 20;  // fixes still to accept without the gate
+  GpsOptions o_;
+  Timestamp last_accepted_ = 0;
+  std::int64_t accepted_ = 0, rejected_in_a_row_ = 0;
+  std::int64_t ungated_left_ = 0;  // fixes still to accept without the gate
   bool world_is_enu_ = false, aligned_ = false;
   std::optional<GeographicLib::LocalCartesian> origin_;
   std::optional<SpikeFilter> spikes_;

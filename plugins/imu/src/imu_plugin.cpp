@@ -10,6 +10,7 @@
 #include "imu_preintegration_factor.hpp"
 #include "imu_samples.hpp"
 #include "initializer.hpp"
+#include "lvio/param_table.hpp"
 #include "lvio/plugin.hpp"
 #include "pose_predictor.hpp"
 
@@ -26,74 +27,92 @@ struct FactorRecord {
   Link link;
 };
 
+struct ImuOptions {
+  enum class NoiseFrom { Calibration, Params } noise_from = NoiseFrom::Calibration;
+  NoiseDensities noise;  // KITTI's OXTS values
+  InitSettings init;
+  double max_gap = 0.5;             // s
+  double max_extrapolation = 0.02;  // s
+  std::size_t init_keyframes = 10;
+  std::int64_t init_retry_keyframes = 3;
+  double repropagate_accel_bias = 0.1;   // m/s²
+  double repropagate_gyro_bias = 0.01;  // rad/s
+};
+
+const ParamTable<ImuOptions>& table() {
+  using O = ImuOptions;
+  using F = O&;
+  static const ParamTable<O> t =
+      ParamTable<O>()
+          .choice("noise_from", &O::noise_from,
+                  "noise densities from the channel's calibration when it has them, or always from the params",
+                  std::vector<std::pair<std::string, O::NoiseFrom>>{{"calibration", O::NoiseFrom::Calibration},
+                                                                    {"params", O::NoiseFrom::Params}})
+          .real("acc_n", [](F o) -> double& { return o.noise.acc_n; }, "m/s²/√Hz", "accelerometer noise density (KITTI value)", 1e-9, 100)
+          .real("gyr_n", [](F o) -> double& { return o.noise.gyr_n; }, "rad/s/√Hz", "gyroscope noise density (KITTI value)", 1e-9, 100)
+          .real("acc_w", [](F o) -> double& { return o.noise.acc_w; }, "m/s³/√Hz", "accelerometer bias random walk (KITTI value)",
+                1e-12, 100)
+          .real("gyr_w", [](F o) -> double& { return o.noise.gyr_w; }, "rad/s²/√Hz", "gyroscope bias random walk (KITTI value)",
+                1e-12, 100)
+          .real("gravity", [](F o) -> double& { return o.init.gravity_magnitude; }, "m/s²", "gravity magnitude", 9.7, 9.9)
+          .real("max_gap", &O::max_gap, "s", "a longer silence between samples is an interruption: re-initialize", 1e-3, 1e3)
+          .real("max_extrapolation", &O::max_extrapolation, "s",
+                "how far past the last sample a pose is predicted (holding that sample); further is declined", 0, 1)
+          .integer("init_keyframes", &O::init_keyframes, "keyframes", "window of the initialization", 3, 1000)
+          .integer("init_retry_keyframes", &O::init_retry_keyframes, "keyframes",
+                   "new keyframes before a failed initialization retries", 1, 1000)
+          .real("init_accel_bias_sigma", [](F o) -> double& { return o.init.accel_bias_sigma; }, "m/s²",
+                "prior on the accelerometer bias at initialization", 1e-6, 100)
+          .real("init_gyro_bias_sigma", [](F o) -> double& { return o.init.gyro_bias_sigma; }, "rad/s",
+                "prior on the gyroscope bias at initialization", 1e-6, 100)
+          .real("init_max_accel_residual", [](F o) -> double& { return o.init.max_accel_residual; }, "m/s²",
+                "largest RMS IMU-vs-vision acceleration mismatch accepted", 1e-6, 100)
+          .real("init_min_excitation", [](F o) -> double& { return o.init.min_excitation; }, "m/s²",
+                "smallest spread of the specific force accepted while moving (standstill is exempt)", 0, 100)
+          .real("standstill_translation", [](F o) -> double& { return o.init.standstill_translation; }, "m",
+                "largest keyframe motion still called standstill", 0, 10)
+          .real("standstill_rotation", [](F o) -> double& { return o.init.standstill_rotation; }, "rad",
+                "largest keyframe rotation still called standstill", 0, 3)
+          .real("repropagate_accel_bias", &O::repropagate_accel_bias, "m/s²",
+                "accelerometer bias change that triggers re-integration", 0, 100)
+          .real("repropagate_gyro_bias", &O::repropagate_gyro_bias, "rad/s",
+                "gyroscope bias change that triggers re-integration", 0, 100);
+  return t;
+}
+
 class ImuPlugin final : public Plugin {
  public:
   static PluginSpec spec() {
     PluginSpec s;
     s.description = "IMU preintegration factors between keyframes, visual-inertial initialization and pose prediction.";
     s.channels = {{"imu", "imu", "specific force (gravity included) and angular rate in the IMU frame"}};
-    s.params = {
-        ParamSpec::text("noise_from", "calibration",
-                        "noise densities from the channel's calibration when it has them, or always from the params",
-                        {"calibration", "params"}),
-        ParamSpec::real("acc_n", 0.1, "m/s²/√Hz", "accelerometer noise density (KITTI value)", 1e-9, 100),
-        ParamSpec::real("gyr_n", 0.01, "rad/s/√Hz", "gyroscope noise density (KITTI value)", 1e-9, 100),
-        ParamSpec::real("acc_w", 0.001, "m/s³/√Hz", "accelerometer bias random walk (KITTI value)", 1e-12, 100),
-        ParamSpec::real("gyr_w", 1e-4, "rad/s²/√Hz", "gyroscope bias random walk (KITTI value)", 1e-12, 100),
-        ParamSpec::real("gravity", 9.81007, "m/s²", "gravity magnitude", 9.7, 9.9),
-        ParamSpec::real("max_gap", 0.5, "s", "a longer silence between samples is an interruption: re-initialize", 1e-3,
-                        1e3),
-        ParamSpec::real("max_extrapolation", 0.02, "s",
-                        "how far past the last sample a pose is predicted (holding that sample); further is declined", 0,
-                        1),
-        ParamSpec::integer("init_keyframes", 10, "keyframes", "window of the initialization", 3, 1000),
-        ParamSpec::integer("init_retry_keyframes", 3, "keyframes", "new keyframes before a failed initialization retries",
-                           1, 1000),
-        ParamSpec::real("init_accel_bias_sigma", 0.2, "m/s²", "prior on the accelerometer bias at initialization", 1e-6,
-                        100),
-        ParamSpec::real("init_gyro_bias_sigma", 0.1, "rad/s", "prior on the gyroscope bias at initialization", 1e-6, 100),
-        ParamSpec::real("init_max_accel_residual", 0.5, "m/s²", "largest RMS IMU-vs-vision acceleration mismatch accepted",
-                        1e-6, 100),
-        ParamSpec::real("init_min_excitation", 0.1, "m/s²",
-                        "smallest spread of the specific force accepted while moving (standstill is exempt)", 0, 100),
-        ParamSpec::real("standstill_translation", 0.02, "m", "largest keyframe motion still called standstill", 0, 10),
-        ParamSpec::real("standstill_rotation", 0.02, "rad", "largest keyframe rotation still called standstill", 0, 3),
-        ParamSpec::real("repropagate_accel_bias", 0.1, "m/s²", "accelerometer bias change that triggers re-integration",
-                        0, 100),
-        ParamSpec::real("repropagate_gyro_bias", 0.01, "rad/s", "gyroscope bias change that triggers re-integration", 0,
-                        100),
-    };
+    s.params = table().specs();
     return s;
   }
 
   void configure(PluginContext& ctx, const Params& p) override {
     ctx_ = &ctx;
     channel_ = ctx.channel("imu");
-    noise_ = {p.get_double("acc_n"), p.get_double("gyr_n"), p.get_double("acc_w"), p.get_double("gyr_w")};
+    const ImuOptions o = table().fill(p);
+    noise_ = o.noise;
     try {
       const ChannelCalibration& cal = ctx.calibration(channel_);
       R_body_imu_ = cal.T_body_sensor.rotation();
       const auto& n = cal.imu;
-      if (p.get_string("noise_from") == "calibration" && n && n->accel_noise_density > 0 && n->gyro_noise_density > 0 &&
-          n->accel_random_walk > 0 && n->gyro_random_walk > 0)
+      if (o.noise_from == ImuOptions::NoiseFrom::Calibration && n && n->accel_noise_density > 0 &&
+          n->gyro_noise_density > 0 && n->accel_random_walk > 0 && n->gyro_random_walk > 0)
         noise_ = {n->accel_noise_density, n->gyro_noise_density, n->accel_random_walk, n->gyro_random_walk};
     } catch (const std::out_of_range&) {
       ctx.diagnostics().warn("calibration", "no calibration for '" + channel_ +
                                                 "': IMU taken as the body frame, noise from the params");
     }
-    init_.gravity_magnitude = p.get_double("gravity");
-    init_.accel_bias_sigma = p.get_double("init_accel_bias_sigma");
-    init_.gyro_bias_sigma = p.get_double("init_gyro_bias_sigma");
-    init_.max_accel_residual = p.get_double("init_max_accel_residual");
-    init_.min_excitation = p.get_double("init_min_excitation");
-    init_.standstill_translation = p.get_double("standstill_translation");
-    init_.standstill_rotation = p.get_double("standstill_rotation");
-    max_gap_ = from_seconds(p.get_double("max_gap"));
-    max_extrapolation_ = from_seconds(p.get_double("max_extrapolation"));
-    init_keyframes_ = static_cast<std::size_t>(p.get_int("init_keyframes"));
-    retry_after_ = p.get_int("init_retry_keyframes");
-    reprop_ba_ = p.get_double("repropagate_accel_bias");
-    reprop_bg_ = p.get_double("repropagate_gyro_bias");
+    init_ = o.init;
+    max_gap_ = from_seconds(o.max_gap);
+    max_extrapolation_ = from_seconds(o.max_extrapolation);
+    init_keyframes_ = o.init_keyframes;
+    retry_after_ = o.init_retry_keyframes;
+    reprop_ba_ = o.repropagate_accel_bias;
+    reprop_bg_ = o.repropagate_gyro_bias;
     FamilyOptions family;  // no robust loss: the IMU has no outliers a kernel should hide
     ctx.register_family("imu", family);
     ctx.subscribe(channel_, [this](const Measurement& m) { on_sample(m); });
@@ -340,9 +359,9 @@ class ImuPlugin final : public Plugin {
   InitSettings init_;
   Eigen::Matrix3d R_body_imu_ = Eigen::Matrix3d::Identity();
   Timestamp max_gap_ = 0, max_extrapolation_ = 0, segment_start_ = 0;
-  std::size_t init_keyframes_ = 10;
-  std::int64_t retry_after_ = 3, attempts_ = 0, links_since_attempt_ = 0;
-  double reprop_ba_ = 0.1, reprop_bg_ = 0.01;
+  std::size_t init_keyframes_ = 0;  // these from the params (ImuOptions)
+  std::int64_t retry_after_ = 0, attempts_ = 0, links_since_attempt_ = 0;
+  double reprop_ba_ = 0, reprop_bg_ = 0;
   bool initialized_ = false;
   std::deque<StampedSample> samples_;
   std::deque<KeyframeEvent> pending_;

@@ -2,11 +2,41 @@
 // constant-velocity, attitude random-walk and non-holonomic factors between consecutive keyframes.
 #include <cmath>
 
+#include "lvio/param_table.hpp"
 #include "lvio/plugin.hpp"
 #include "motion_factors.hpp"
 
 namespace lvio::motion_model {
 namespace {
+
+struct MotionOptions {
+  bool create_keyframes = true;
+  double keyframe_interval = 0.1;  // s
+  double accel_noise = 1.0;        // m/s²/√Hz
+  double gyro_noise = 0.5;         // rad/s/√Hz
+  bool nonholonomic = true;
+  double lateral_sigma = 0.1;   // m/s
+  double vertical_sigma = 0.1;  // m/s
+  double backward_sigma = 0.5;  // m/s
+  bool report_frames = true;
+};
+
+const ParamTable<MotionOptions>& table() {
+  using O = MotionOptions;
+  static const ParamTable<O> t =
+      ParamTable<O>()
+          .boolean("create_keyframes", &O::create_keyframes, "make a keyframe per keyframe_interval on the clock channel")
+          .real("keyframe_interval", &O::keyframe_interval, "s", "time between keyframes this plugin makes", 0.001, 60)
+          .real("accel_noise", &O::accel_noise, "m/s²/√Hz", "white-noise acceleration density", 1e-4, 100)
+          .real("gyro_noise", &O::gyro_noise, "rad/s/√Hz", "attitude random-walk density", 1e-5, 10)
+          .boolean("nonholonomic", &O::nonholonomic, "no side slip and no vertical velocity in the body frame")
+          .real("lateral_sigma", &O::lateral_sigma, "m/s", "side-slip velocity allowed", 1e-4, 100)
+          .real("vertical_sigma", &O::vertical_sigma, "m/s", "vertical body velocity allowed", 1e-4, 100)
+          .real("backward_sigma", &O::backward_sigma, "m/s", "reversing speed allowed (large: a vehicle that reverses)",
+                1e-4, 1e6)
+          .boolean("report_frames", &O::report_frames, "report one pose per clock message (the output trajectory)");
+  return t;
+}
 
 class MotionModelPlugin final : public Plugin {
  public:
@@ -14,32 +44,14 @@ class MotionModelPlugin final : public Plugin {
     PluginSpec s;
     s.description = "Vehicle motion prior between keyframes; makes keyframes on a clock channel if asked.";
     s.channels = {{"clock", "any", "messages that set frame times (e.g. the camera); payload is not read"}};
-    s.params = {
-        ParamSpec::boolean("create_keyframes", true, "make a keyframe per keyframe_interval on the clock channel"),
-        ParamSpec::real("keyframe_interval", 0.1, "s", "time between keyframes this plugin makes", 0.001, 60),
-        ParamSpec::real("accel_noise", 1.0, "m/s²/√Hz", "white-noise acceleration density", 1e-4, 100),
-        ParamSpec::real("gyro_noise", 0.5, "rad/s/√Hz", "attitude random-walk density", 1e-5, 10),
-        ParamSpec::boolean("nonholonomic", true, "no side slip and no vertical velocity in the body frame"),
-        ParamSpec::real("lateral_sigma", 0.1, "m/s", "side-slip velocity allowed", 1e-4, 100),
-        ParamSpec::real("vertical_sigma", 0.1, "m/s", "vertical body velocity allowed", 1e-4, 100),
-        ParamSpec::real("backward_sigma", 0.5, "m/s", "reversing speed allowed (large: a vehicle that reverses)",
-                        1e-4, 1e6),
-        ParamSpec::boolean("report_frames", true, "report one pose per clock message (the output trajectory)"),
-    };
+    s.params = table().specs();
     return s;
   }
 
   void configure(PluginContext& ctx, const Params& p) override {
     ctx_ = &ctx;
-    create_keyframes_ = p.get_bool("create_keyframes");
-    interval_ = from_seconds(p.get_double("keyframe_interval"));
-    accel_noise_ = p.get_double("accel_noise");
-    gyro_noise_ = p.get_double("gyro_noise");
-    nonholonomic_ = p.get_bool("nonholonomic");
-    lateral_sigma_ = p.get_double("lateral_sigma");
-    vertical_sigma_ = p.get_double("vertical_sigma");
-    backward_sigma_ = p.get_double("backward_sigma");
-    report_frames_ = p.get_bool("report_frames");
+    o_ = table().fill(p);
+    interval_ = from_seconds(o_.keyframe_interval);
     FamilyOptions family;
     ctx.register_family("motion", family);
     ctx.register_family("nonholonomic", family);
@@ -58,18 +70,18 @@ class MotionModelPlugin final : public Plugin {
   void link(KeyframeId id, Timestamp stamp, Transaction& tx) {
     if (previous_ != 0 && stamp > previous_stamp_) {
       const double dt = to_seconds(stamp - previous_stamp_);
-      tx.add_factor("motion", std::shared_ptr<ceres::CostFunction>(ConstantVelocityFactor::create(dt, accel_noise_)),
+      tx.add_factor("motion", std::shared_ptr<ceres::CostFunction>(ConstantVelocityFactor::create(dt, o_.accel_noise)),
                     {VariableRef::keyframe(previous_, StateBlock::Position),
                      VariableRef::keyframe(previous_, StateBlock::Velocity),
                     VariableRef::keyframe(id, StateBlock::Position), VariableRef::keyframe(id, StateBlock::Velocity)});
-      tx.add_factor("motion", std::shared_ptr<ceres::CostFunction>(AttitudeRandomWalkFactor::create(dt, gyro_noise_)),
+      tx.add_factor("motion", std::shared_ptr<ceres::CostFunction>(AttitudeRandomWalkFactor::create(dt, o_.gyro_noise)),
                     {VariableRef::keyframe(previous_, StateBlock::Rotation),
                     VariableRef::keyframe(id, StateBlock::Rotation)});
       ctx_->diagnostics().count("motion_factors");
     }
-    if (nonholonomic_)
+    if (o_.nonholonomic)
       tx.add_factor("nonholonomic",
-                   std::shared_ptr<ceres::CostFunction>(NonHolonomicFactor::create(lateral_sigma_, vertical_sigma_, backward_sigma_)),
+                   std::shared_ptr<ceres::CostFunction>(NonHolonomicFactor::create(o_.lateral_sigma, o_.vertical_sigma, o_.backward_sigma)),
                     {VariableRef::keyframe(id, StateBlock::Rotation), VariableRef::keyframe(id, StateBlock::Velocity)});
     previous_ = id;
     previous_stamp_ = stamp;
@@ -96,20 +108,19 @@ class MotionModelPlugin final : public Plugin {
 
   void on_clock(Timestamp stamp) {
     auto latest = ctx_->graph().latest_keyframe();
-    if (create_keyframes_ && (!latest || stamp - latest->stamp >= interval_ - interval_ / 100)) {
+    if (o_.create_keyframes && (!latest || stamp - latest->stamp >= interval_ - interval_ / 100)) {
       Transaction tx = ctx_->transaction();
       const KeyframeId id = tx.add_keyframe(predict(latest, stamp));
       link(id, stamp, tx);
       ctx_->submit(tx);
       latest = ctx_->graph().latest_keyframe();
     }
-    if (report_frames_) ctx_->report_frame_pose(stamp, predict(latest, stamp).pose());
+    if (o_.report_frames) ctx_->report_frame_pose(stamp, predict(latest, stamp).pose());
   }
 
   PluginContext* ctx_ = nullptr;
-  bool create_keyframes_ = true, nonholonomic_ = true, report_frames_ = true;
+  MotionOptions o_;
   Timestamp interval_ = 0;
-  double accel_noise_ = 1, gyro_noise_ = 0.5, lateral_sigma_ = 0.1, vertical_sigma_ = 0.1, backward_sigma_ = 0.5;
   KeyframeId previous_ = 0;
   Timestamp previous_stamp_ = 0;
 };

@@ -2,6 +2,7 @@
 // keyframes with a relative pose factor (family "odometry").
 #include <cmath>
 
+#include "lvio/param_table.hpp"
 #include "lvio/plugin.hpp"
 #include "lvio/relative_pose_factor.hpp"
 #include "lvio/observations.hpp"
@@ -9,23 +10,36 @@
 namespace lvio::odometry {
 namespace {
 
+struct OdometryOptions {
+  double keyframe_distance = 2.0;  // m
+  double keyframe_interval = 1.0;  // s
+};
+
+const ParamTable<OdometryOptions>& table() {
+  using O = OdometryOptions;
+  static const ParamTable<O> t =
+      ParamTable<O>()
+          .real("keyframe_distance", &O::keyframe_distance, "m", "distance travelled that triggers a keyframe", 0.01, 1000)
+          .real("keyframe_interval", &O::keyframe_interval, "s", "time that triggers a keyframe when moving slowly", 0.01,
+                3600);
+  return t;
+}
+
 class OdometryPlugin final : public Plugin {
  public:
   static PluginSpec spec() {
     PluginSpec s;
     s.description = "Keyframes and relative pose factors from odometry increments.";
     s.channels = {{"odom", "custom:" + std::string(kOdometryIncrementType), "body-frame motion increments"}};
-    s.params = {
-        ParamSpec::real("keyframe_distance", 2.0, "m", "distance travelled that triggers a keyframe", 0.01, 1000),
-        ParamSpec::real("keyframe_interval", 1.0, "s", "time that triggers a keyframe when moving slowly", 0.01, 3600),
-    };
+    s.params = table().specs();
     return s;
   }
 
   void configure(PluginContext& ctx, const Params& p) override {
     ctx_ = &ctx;
-    keyframe_distance_ = p.get_double("keyframe_distance");
-    keyframe_interval_ = from_seconds(p.get_double("keyframe_interval"));
+    const OdometryOptions o = table().fill(p);
+    keyframe_distance_ = o.keyframe_distance;
+    keyframe_interval_ = from_seconds(o.keyframe_interval);
     FamilyOptions family;
     ctx.register_family("odometry", family);
     ctx.subscribe(ctx.channel("odom"), [this](const Measurement& m) { on_odometry(m); });
@@ -79,7 +93,7 @@ class OdometryPlugin final : public Plugin {
   }
 
   PluginContext* ctx_ = nullptr;
-  double keyframe_distance_ = 2.0;
+  double keyframe_distance_ = 0;
   Timestamp keyframe_interval_ = 0;
   KeyframeId last_keyframe_ = 0;
   Timestamp keyframe_stamp_ = 0;
