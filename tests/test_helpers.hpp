@@ -1,5 +1,6 @@
 #pragma once
 // Small in-process sources and plugins for driving the scheduler without dlopen.
+#include <ceres/autodiff_cost_function.h>
 #include <gtest/gtest.h>
 
 #include <deque>
@@ -12,6 +13,21 @@
 #include "lvio/plugin.hpp"
 
 namespace lvio::test {
+
+// A keyframe position held at (x, 0, 0): the factor the scheduler tests attach, on a Position block.
+struct PositionPrior {
+  double x;
+  template <class T>
+  bool operator()(const T* p, T* r) const {
+    r[0] = p[0] - T(x);
+    r[1] = p[1];
+    r[2] = p[2];
+    return true;
+  }
+};
+inline std::shared_ptr<ceres::CostFunction> position_prior(double x) {
+  return std::make_shared<ceres::AutoDiffCostFunction<PositionPrior, 3, 3>>(new PositionPrior{x});
+}
 
 inline MeasurementPtr tick(const std::string& channel, Timestamp stamp, int value = 0) {
   return std::make_shared<Measurement>(Measurement{stamp, channel, CustomData{"test.tick", value}});

@@ -131,16 +131,6 @@ TEST_P(SchedulerModes, AFailingPluginIsDisabledNotTheProcess) {
 // Each message makes a keyframe with a position prior; records the solves it is told about.
 class KeyframeMaker final : public Plugin {
  public:
-  struct Prior {
-    double target;
-    template <class T>
-    bool operator()(const T* p, T* r) const {
-      r[0] = p[0] - T(target);
-      r[1] = p[1];
-      r[2] = p[2];
-      return true;
-    }
-  };
   void configure(PluginContext& ctx, const Params&) override {
     ctx_ = &ctx;
     ctx.register_family("prior", {});
@@ -150,7 +140,7 @@ class KeyframeMaker final : public Plugin {
       Transaction tx = ctx_->transaction();
       const auto id = tx.add_keyframe(s);
       tx.add_factor("prior",
-                    std::make_shared<ceres::AutoDiffCostFunction<Prior, 3, 3>>(new Prior{static_cast<double>(m.stamp / ms)}),
+                    test::position_prior(static_cast<double>(m.stamp / ms)),
                     {VariableRef::keyframe(id, StateBlock::Position)});
       ctx_->submit(tx);
       ctx_->report_frame_pose(m.stamp, ctx_->graph().keyframe(id)->pose());
@@ -324,8 +314,7 @@ class SolveWaiter final : public Plugin {
       last_ = tx.add_keyframe(s);
       last_target_ = static_cast<double>(m.stamp / ms);
       tx.add_factor("prior",
-                    std::make_shared<ceres::AutoDiffCostFunction<KeyframeMaker::Prior, 3, 3>>(
-                        new KeyframeMaker::Prior{last_target_}),
+                    test::position_prior(last_target_),
                     {VariableRef::keyframe(last_, StateBlock::Position)});
       ctx_->submit(tx);
     });

@@ -20,19 +20,7 @@ using test::ListSource;
 using test::tick;
 constexpr Timestamp ms = 1'000'000;
 
-struct Prior {
-  double target;
-  template <class T>
-  bool operator()(const T* p, T* r) const {
-    r[0] = p[0] - T(target);
-    r[1] = p[1];
-    r[2] = p[2];
-    return true;
-  }
-};
-std::shared_ptr<ceres::CostFunction> prior(double x) {
-  return std::make_shared<ceres::AutoDiffCostFunction<Prior, 3, 3>>(new Prior{x});
-}
+std::shared_ptr<ceres::CostFunction> prior(double x) { return test::position_prior(x); }
 std::string what(const std::function<void()>& f) {
   try {
     f();
