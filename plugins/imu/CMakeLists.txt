@@ -19,7 +19,8 @@ if(LVIO_BUILD_TESTS)
     tests/test_euroc_preintegration.cpp
     tests/test_factor_jacobians.cpp
     tests/test_imu_plugin.cpp
-    tests/test_initializer.cpp)
+    tests/test_initializer.cpp
+    tests/test_pose_predictor.cpp)
   target_link_libraries(test_imu PRIVATE lvio_imu_math lvio::euroc_reader lvio_test_support GTest::gtest_main)
   target_compile_definitions(test_imu PRIVATE LVIO_PLUGIN_DIR="${CMAKE_LIBRARY_OUTPUT_DIRECTORY}")
   add_dependencies(test_imu lvio_imu)

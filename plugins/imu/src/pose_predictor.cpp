@@ -8,10 +8,11 @@ PosePredictor::PosePredictor(const FactorGraph& graph, VariableId gravity, doubl
 
 void PosePredictor::rebase(KeyframeId id, Timestamp stamp) {
   std::lock_guard<std::mutex> lock(mutex_);
-  base_ = id;
-  base_stamp_ = stamp;
-  // Keep one sample at or before the base so the interval's start can be interpolated.
-  while (samples_.size() > 1 && samples_[1].t <= stamp) samples_.pop_front();
+  while (!bases_.empty() && bases_.back().stamp >= stamp) bases_.pop_back();  // a re-initialization went back
+  bases_.push_back({id, stamp});
+  while (bases_.size() > kBases) bases_.pop_front();
+  // Keep one sample at or before the oldest base so the interval's start can be interpolated.
+  while (samples_.size() > 1 && samples_[1].t <= bases_.front().stamp) samples_.pop_front();
 }
 
 void PosePredictor::add_sample(const StampedSample& s) {
@@ -28,10 +29,16 @@ std::optional<Eigen::Isometry3d> PosePredictor::predict(Timestamp t) const {
   Timestamp base_stamp;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (samples_.empty() || t < base_stamp_ || t - samples_.back().t > max_extrapolation_) return std::nullopt;
-    samples = samples_;
-    base = base_;
-    base_stamp = base_stamp_;
+    if (samples_.empty() || bases_.empty() || t < bases_.front().stamp || t - samples_.back().t > max_extrapolation_)
+      return std::nullopt;
+    auto b = bases_.rbegin();
+    while (b->stamp > t) ++b;  // the oldest is at or before t
+    base = b->id;
+    base_stamp = b->stamp;
+    // From the last sample at or before the base: the ones before it are not needed here.
+    auto first = samples_.begin();
+    while (std::next(first) != samples_.end() && std::next(first)->t <= base_stamp) ++first;
+    samples.assign(first, samples_.end());
   }
   const auto kf = graph_.keyframe(base);
   const auto dir = graph_.variable_value(gravity_);

@@ -15,10 +15,12 @@ class PosePredictor {
  public:
   PosePredictor(const FactorGraph& graph, VariableId gravity, double gravity_magnitude, Timestamp max_extrapolation);
 
-  // Propagate from this keyframe from now on; samples before its stamp are dropped.
+  // Propagate from this keyframe from now on, for stamps from its own; the few keyframes before it stay bases for
+  // earlier stamps (a lidar deskewing the sweep that ends at the new keyframe asks for the 0.1 s before it).
   void rebase(KeyframeId id, Timestamp stamp);
   void add_sample(const StampedSample& s);
-  // T_world_body at t; nullopt before the base keyframe, or further than max_extrapolation past the last sample.
+  // T_world_body at t, from the newest base at or before t; nullopt before the oldest base, or further than
+  // max_extrapolation past the last sample.
   std::optional<Eigen::Isometry3d> predict(Timestamp t) const;
 
  private:
@@ -27,9 +29,13 @@ class PosePredictor {
   const double g_;
   const Timestamp max_extrapolation_;
   mutable std::mutex mutex_;
-  KeyframeId base_ = 0;
-  Timestamp base_stamp_ = 0;
-  std::deque<StampedSample> samples_;  // from the last one at or before base_stamp_
+  struct Base {
+    KeyframeId id;
+    Timestamp stamp;
+  };
+  static constexpr std::size_t kBases = 3;
+  std::deque<Base> bases_;             // oldest first
+  std::deque<StampedSample> samples_;  // from the last one at or before the oldest base's stamp
 };
 
 }  // namespace lvio::imu

@@ -21,13 +21,14 @@ std::optional<Eigen::Isometry3d> LidarOdometry::predict(Timestamp t) const {
   return kf ? std::optional<Eigen::Isometry3d>(kf->pose()) : std::nullopt;
 }
 
-SweepMotion LidarOdometry::sweep_motion(Timestamp reference) const {
+SweepMotion LidarOdometry::sweep_motion(Timestamp reference, bool* predicted) const {
   if (!o_.deskew) return {};
   constexpr double kSpan = 0.1;  // s: one sweep of a 10 Hz lidar
   auto before = ctx_.predict_pose(reference - from_seconds(kSpan));
   auto at = ctx_.predict_pose(reference);
   double span = kSpan;
-  if (!before || !at) {  // no IMU: constant velocity between the last two poses this plugin knows
+  if (predicted) *predicted = before && at;
+  if (!before || !at) {  // no IMU, or not this far yet: constant velocity between the last two poses this plugin knows
     if (history_.size() < 2) return {};
     history_.follow(ctx_.graph());
     before = history_.previous().pose;
@@ -46,8 +47,10 @@ ScanFeatures LidarOdometry::features_of(const Scan& scan, Timestamp reference, b
   const Eigen::Matrix3d R_level_body = Eigen::Quaterniond::FromTwoVectors(o_.body_up, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   Eigen::Isometry3d T_level_body = Eigen::Isometry3d::Identity();
   T_level_body.linear() = R_level_body;
-  SweepMotion motion = sweep_motion(reference);
+  bool predicted = false;
+  SweepMotion motion = sweep_motion(reference, &predicted);
   if (deskewed) *deskewed = static_cast<bool>(motion) || !o_.deskew;
+  if (o_.deskew && !predicted) ctx_.diagnostics().count("deskews_without_prediction");
   if (motion)
     motion = [motion, T_level_body](double dt) { return T_level_body * motion(dt) * T_level_body.inverse(); };
   ScanFeatures f = extract_features(*scan.cloud, T_level_body * T_body_lidar_, to_seconds(scan.stamp - reference),

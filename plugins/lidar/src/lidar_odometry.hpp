@@ -52,7 +52,8 @@ class LidarOdometry {
   };
   // `deskewed` (optional) says whether a sweep motion was known to undo.
   ScanFeatures features_of(const Scan& scan, Timestamp reference, bool* deskewed = nullptr);
-  SweepMotion sweep_motion(Timestamp reference) const;
+  // The body motion over the sweep centred on `reference`; *predicted: from the shared pose prediction (the IMU).
+  SweepMotion sweep_motion(Timestamp reference, bool* predicted = nullptr) const;
   std::optional<Eigen::Isometry3d> predict(Timestamp t) const;
   std::vector<Eigen::Isometry3d> map_poses() const;
   // Registers the scan of keyframe `id` (made by anyone) and adds its factors; then the scan joins the map.
