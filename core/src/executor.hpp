@@ -36,6 +36,10 @@ class Executor {
   virtual void hold(PluginSlot& creator, KeyframeId id) = 0;
   // A local solve included every keyframe up to `through`; its events are posted already.
   virtual void solved(KeyframeId through) = 0;
+  // Returns once `slot` has handled every measurement stamped up to `stamp` that was posted to it (threaded: waits,
+  // at most solve_wait; inline: at once, since tasks run in stamp order). A pose prediction asked for `stamp` then
+  // sees what its provider would have seen in a deterministic run, not a provider that lags behind.
+  virtual void wait_handled(PluginSlot& slot, Timestamp stamp) = 0;
   // After a measurement from the stream was posted.
   virtual void dispatched() = 0;
   // Runs until nothing is pending (the held measurements of a plugin whose keyframe waits for an answer aside).

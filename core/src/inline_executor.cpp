@@ -25,6 +25,7 @@ class InlineExecutor final : public Executor {
   }
 
   void post(PluginSlot& slot, Task task) override { queue_.emplace_back(&slot, std::move(task)); }
+  void wait_handled(PluginSlot&, Timestamp) override {}
 
   std::function<void()> wake_function(Worker& worker) override {
     return [&worker] { worker.woken = true; };

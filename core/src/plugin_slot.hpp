@@ -56,7 +56,7 @@ class SlotHost {
   virtual std::function<void()> wake_function(Worker& worker) = 0;
   virtual void report_frame_pose(PluginSlot& from, Timestamp stamp, const Eigen::Isometry3d& T) = 0;
   virtual void request_global(WindowMotion window) = 0;
-  virtual void provide_pose_prediction(PosePredictor predictor) = 0;
+  virtual void provide_pose_prediction(PluginSlot& from, PosePredictor predictor) = 0;
   virtual std::optional<Eigen::Isometry3d> predict_pose(Timestamp stamp) const = 0;
   virtual void publish(PluginSlot& from, MeasurementPtr m) = 0;
   virtual const Calibration& calibration() const = 0;
@@ -83,7 +83,7 @@ class PluginSlot final : public PluginContext {
     host_.report_frame_pose(*this, stamp, T);
   }
   void request_global_optimization(WindowMotion window = WindowMotion::Hold) override { host_.request_global(window); }
-  void provide_pose_prediction(PosePredictor p) override { host_.provide_pose_prediction(std::move(p)); }
+  void provide_pose_prediction(PosePredictor p) override { host_.provide_pose_prediction(*this, std::move(p)); }
   std::optional<Eigen::Isometry3d> predict_pose(Timestamp stamp) const override { return host_.predict_pose(stamp); }
   void publish(MeasurementPtr m) override;
   Diagnostics& diagnostics() override { return diag_; }
@@ -107,7 +107,7 @@ class PluginSlot final : public PluginContext {
 
   // The executors' per-slot state, guarded by `m` in threaded runs.
   std::mutex m;
-  std::condition_variable cv, space;
+  std::condition_variable cv, space, handled;  // handled: a measurement's task has just finished
   std::deque<Task> queue;
   std::size_t queued_measurements = 0;
   std::optional<Timestamp> running_stamp;  // the measurement being handled

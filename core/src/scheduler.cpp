@@ -57,19 +57,25 @@ struct Scheduler::Impl final : SlotHost {
     global_optimizer.request(window);
     executor->request_solve(true);
   }
-  void provide_pose_prediction(PosePredictor p) override {
+  void provide_pose_prediction(PluginSlot& from, PosePredictor p) override {
     auto next = p ? std::make_shared<const PosePredictor>(std::move(p)) : nullptr;
     std::lock_guard lock(predictor_m);
+    predictor_slot = next ? &from : nullptr;
     predictor = std::move(next);
   }
   std::optional<Eigen::Isometry3d> predict_pose(Timestamp stamp) const override {
     std::shared_ptr<const PosePredictor> p;
+    PluginSlot* provider = nullptr;
     {
       std::lock_guard lock(predictor_m);
       p = predictor;
+      provider = predictor_slot;
     }
-    // Called outside the lock: the provider takes its own, and may be the caller's own plugin.
-    return p ? (*p)(stamp) : std::nullopt;
+    if (!p) return std::nullopt;
+    // The provider first takes in what it was sent up to the stamp (its own thread asking cannot wait on itself).
+    if (provider && !provider->in_task()) executor->wait_handled(*provider, stamp);
+    // Called outside the lock: the provider takes its own.
+    return (*p)(stamp);
   }
   void publish(PluginSlot&, MeasurementPtr m) override { dispatch(m, false, Clock::now()); }
   const Calibration& calibration() const override { return merger.calibration(); }
@@ -226,6 +232,7 @@ struct Scheduler::Impl final : SlotHost {
   bool running_ = false;
   mutable std::mutex predictor_m;
   std::shared_ptr<const PosePredictor> predictor;
+  PluginSlot* predictor_slot = nullptr;  // whose predictor it is
 };
 
 Scheduler::Scheduler(FactorGraph& graph, SchedulerSettings settings, PoseGraph* poses)

@@ -152,6 +152,19 @@ class ThreadedExecutor final : public Executor {
     slots_.clear();  // stopped for good: the slots may go now
   }
 
+  void wait_handled(PluginSlot& slot, Timestamp stamp) override {
+    const auto deadline =
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(settings_.solve_wait_s));
+    std::unique_lock lock(slot.m);
+    const auto behind = [&] {
+      if (slot.stop || slot.failed()) return false;
+      if (slot.running_stamp && *slot.running_stamp <= stamp) return true;
+      const auto first = std::find_if(slot.queue.begin(), slot.queue.end(), [](const Task& t) { return t.measurement; });
+      return first != slot.queue.end() && first->stamp <= stamp;  // measurements are queued in stamp order
+    };
+    if (!slot.handled.wait_until(lock, deadline, [&] { return !behind(); })) slot.diag().count("prediction_wait_timeouts");
+  }
+
   std::int64_t dropped() const override { return dropped_; }
   std::int64_t late() const override { return late_; }
 
@@ -210,6 +223,7 @@ class ThreadedExecutor final : public Executor {
           std::lock_guard lock(slot.m);
           slot.running_stamp.reset();
         }
+        slot.handled.notify_all();
         pacing_.handled();
       }
       work_count_.done();
