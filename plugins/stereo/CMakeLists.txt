@@ -8,6 +8,7 @@ add_library(lvio_stereo_frontend STATIC
   src/klt_tracker.cpp
   src/feature_extractor.cpp
   src/stereo_matcher.cpp
+  src/disparity_refiner.cpp
   src/pose_verifier.cpp
   src/feature_grid.cpp
   src/stereo_odometry.cpp

@@ -7,11 +7,17 @@
 #include <vector>
 
 #include "camera_model.hpp"
+#include "disparity_refiner.hpp"
 #include "klt_tracker.hpp"
 
 namespace lvio::stereo {
 
 struct StereoOptions {
+  // Zncc: on a rectified pair the KLT match is refined by ZNCC (disparity_refiner.hpp); a distorted pair keeps
+  // KLT's. Not the default: on drive_0013 it lowers the disparity deficit against the Velodyne (-0.23 -> -0.17 px
+  // on the left half) but the trajectory is worse (stereo ATE 0.324 -> 0.356 m, end-point ratio 1.015 -> 1.019).
+  enum class Disparity { Zncc, Klt } disparity = Disparity::Klt;
+  RefineOptions refine;
   double epipolar_tolerance = 1.5;  // px, distance of the right point from the epipolar line
   double min_depth = 0.3;           // m
   double max_depth_baselines = 300;  // deeper points carry too little disparity to be worth a landmark
@@ -38,6 +44,8 @@ class StereoMatcher {
   const StereoRig& rig_;
   const KltTracker& klt_;
   StereoOptions o_;
+  DisparityRefiner refiner_;
+  bool refine_ = false;        // ZNCC asked for, and the pair is rectified
   Eigen::Matrix3d essential_;  // x_leftᵀ E x_right = 0
 };
 

@@ -45,6 +45,12 @@ const ParamTable<PluginOptions>& table() {
                         "columns of the grid ORB features are spread over", 1, 64)
           .real("min_feature_distance", [](F o) -> double& { return o.odometry.min_feature_distance; }, "px",
                 "spacing between a new feature and a tracked point", 0, 200)
+          .choice<StereoOptions::Disparity>("disparity", [](F o) -> StereoOptions::Disparity& { return o.odometry.stereo.disparity; },
+                  "left-right matching on a rectified pair: KLT refined by ZNCC along the row (zncc), or KLT alone",
+                  std::vector<std::pair<std::string, StereoOptions::Disparity>>{{"zncc", StereoOptions::Disparity::Zncc},
+                                                                               {"klt", StereoOptions::Disparity::Klt}})
+          .real("min_zncc", [](F o) -> double& { return o.odometry.stereo.refine.min_score; }, "",
+                "zncc: weakest correlation accepted as a match", -1, 1)
           .real("epipolar_tolerance", [](F o) -> double& { return o.odometry.stereo.epipolar_tolerance; }, "px",
                 "largest distance of a right match from its epipolar line", 0.01, 50)
           .real("min_depth", [](F o) -> double& { return o.odometry.stereo.min_depth; }, "m",
