@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <optional>
 
@@ -95,9 +96,10 @@ TEST(KittiDrive13, StereoDepthAgreesWithTheVelodyne) {
 }
 
 // The stereo matcher's disparity against the Velodyne's, in pixels, for features whose scan depth is 10-40 m and
-// agrees with itself within 1 px (no depth edge). The left half of the image is the test; the right half is
-// reported as it is, since there the rectified pair itself is short of disparity by 0.2-0.5 px (measured against the
-// scan and against depth triangulated from the ground-truth motion).
+// agrees with itself within 1 px (no depth edge). The scan is first brought to the camera's trigger time: the
+// HDL-64 spins clockwise seen from above and the camera fires as it faces forward, so a point at azimuth phi (left
+// positive) was measured phi / 2 pi of a 0.1 s turn before the image, and the car (10-12.5 m/s here, nearly
+// straight) has moved on since. Without that, KLT's right half looked 0.12 px shorter of disparity than its left.
 struct DisparityErrors {
   std::vector<double> left_half, right_half;  // px, stereo - Velodyne
 };
@@ -113,6 +115,7 @@ DisparityErrors disparity_errors(StereoOptions::Disparity mode) {
   so.disparity = mode;
   const StereoMatcher matcher(rig, klt, so);
   const FeatureExtractor extractor;
+  const std::vector<StampedPose> truth = d.source.ground_truth();
   DisparityErrors e;
   std::optional<PointCloud> cloud;
   while (auto m = d.source.next()) {
@@ -121,9 +124,16 @@ DisparityErrors disparity_errors(StereoOptions::Disparity mode) {
       continue;
     }
     if (m->channel != "stereo" || !cloud) continue;
+    const auto after = std::lower_bound(truth.begin(), truth.end(), m->stamp,
+                                        [](const StampedPose& a, Timestamp t) { return a.stamp < t; });
+    if (after == truth.begin() || after == truth.end()) continue;
+    const auto before = std::prev(after);
+    const double speed = (after->pose.translation() - before->pose.translation()).norm() /
+                         to_seconds(after->stamp - before->stamp);
     cv::Mat zbuf(rig.left.height(), rig.left.width(), CV_32F, cv::Scalar(0));
     for (const LidarPoint& p : cloud->points) {
-      const Eigen::Vector3d P = T_cam_velo * Eigen::Vector3d(p.x, p.y, p.z);
+      const double dt = -std::atan2(p.y, p.x) / (2 * M_PI) * 0.1;  // s after the image
+      const Eigen::Vector3d P = T_cam_velo * Eigen::Vector3d(p.x + speed * dt, p.y, p.z);
       const auto px = rig.left.project(P);
       if (!px || !rig.left.in_image(*px)) continue;
       float& z = zbuf.at<float>(static_cast<int>(px->y()), static_cast<int>(px->x()));
@@ -164,7 +174,7 @@ TEST(KittiDrive13, ZnccDisparityIsLessBiasedThanKltAgainstTheVelodyne) {
   ASSERT_GT(left_half.size(), 30u);
   ASSERT_GT(right_half.size(), 30u);
   const double l = median(left_half), r = median(right_half);
-  // The target is |l| <= 0.1 px; measured -0.17 px (KLT -0.23 px). Until the rest of the deficit is found, ZNCC is
+  // The target is |l| <= 0.1 px; measured -0.18 px (KLT -0.30 px). Until the rest of the deficit is found, ZNCC is
   // held to doing better than KLT on each half.
   EXPECT_LT(std::abs(l), std::abs(median(klt.left_half)));
   EXPECT_LT(std::abs(r), std::abs(median(klt.right_half)));
