@@ -72,6 +72,7 @@ class ThreadedExecutor final : public Executor {
         slot.diag().count("dropped");
         ++dropped_;
         work_count_.done();
+        slot.handled.notify_all();  // a prediction waiting for the dropped measurement waits no more
       }
       ++slot.queued_measurements;
     }
@@ -138,6 +139,7 @@ class ThreadedExecutor final : public Executor {
         s->stop = true;
         s->cv.notify_all();
         s->space.notify_all();
+        s->handled.notify_all();
       }
       if (s->thread.joinable()) s->thread.join();
       for (auto& w : s->workers()) {
