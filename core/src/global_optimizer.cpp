@@ -91,16 +91,30 @@ SolveReport GlobalOptimizer::solve() {
   report.solve_ms = r.solve_ms;
   report.families = r.families;
   report.message = r.message;
-  if (!r.ran) return report;
+  const auto keep_follow = [&] {  // a Follow that could not move the window waits for the next solve
+    std::lock_guard lock(m_);
+    follow_ = follow_ || follow;
+  };
+  if (!r.ran) {
+    keep_follow();
+    return report;
+  }
   // The keyframes behind the window take the solution.
   std::map<KeyframeId, Eigen::Isometry3d> moved;
   for (const auto& [id, T] : r.corrected)
     if (id <= departed) moved.emplace(id, T);
   std::optional<Eigen::Isometry3d> window;  // Follow: how the window moves, as its newest keyframe did in the solve
-  if (follow && newest && r.corrected.count(newest->first))
+  if (follow) {
+    // Nothing behind the window to move against (the loop's far end still in it), or the window's newest keyframe
+    // not solved: this solution, found with the window free, is not applied at all.
+    if (moved.empty() || !newest || !r.corrected.count(newest->first)) {
+      keep_follow();
+      return report;
+    }
     window = r.corrected.at(newest->first) * newest->second.inverse();
-  else if (const auto latest = graph_.latest_keyframe(); latest && !moved.empty() && latest->id > moved.rbegin()->first)
+  } else if (const auto latest = graph_.latest_keyframe(); latest && !moved.empty() && latest->id > moved.rbegin()->first) {
     moved.emplace(latest->id, latest->pose());  // Hold: the newest keyframe, at its own pose, keeps the window put
+  }
   if (moved.empty() && !window) return report;
   // The window went on sliding meanwhile; it moves as it is now, under the graph's lock.
   graph_.correct_keyframes(moved, window);

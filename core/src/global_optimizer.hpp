@@ -26,7 +26,7 @@ class GlobalOptimizer {
   GlobalOptimizer(FactorGraph& graph, PoseGraph& poses);
 
   void keyframe_added(KeyframeId id, const KeyframeState& initial);
-  // For the next solve; Follow stays until a solve has run with it.
+  // For the next solve; Follow stays until a solve has moved the window with it.
   void request(WindowMotion window);
   // After a local solve: its departures become the pose graph's window constraints.
   void window_solved(const SolveReport& local);

@@ -1,5 +1,6 @@
 #include "disparity_refiner.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
@@ -48,17 +49,19 @@ std::optional<cv::Point2f> DisparityRefiner::refine(const cv::Mat& left, const c
   cv::Point best;
   double peak = 0;
   cv::minMaxLoc(c, nullptr, &peak, nullptr, &best);
-  if (peak < o_.min_score || best.x == 0 || best.x == w - 1) return std::nullopt;
+  if (peak < o_.min_score || best.x == 0 || best.x == w - 1 || best.y != 1) return std::nullopt;
   const auto at = [&](int row, int col) { return c.at<double>(row, col); };
   float x = seed.x + static_cast<float>(best.x - o_.search);
   float y = seed.y + static_cast<float>(best.y - 1);
   x += static_cast<float>(vertex(at(best.y, best.x - 1), peak, at(best.y, best.x + 1), 1.0));
-  if (best.y == 1) y += static_cast<float>(vertex(at(0, best.x), peak, at(2, best.x), 1.0));
-  // Again at a quarter pixel around that.
+  y += static_cast<float>(vertex(at(0, best.x), peak, at(2, best.x), 1.0));
+  // Again at a quarter pixel around that, where the middle sample is the highest (else the first fit stands).
   constexpr float h = 0.25f;
-  const double mid = score(x, y);
-  x += static_cast<float>(vertex(score(x - h, y), mid, score(x + h, y), h));
-  y += static_cast<float>(vertex(score(x, y - h), score(x, y), score(x, y + h), h));
+  const auto finer = [&](double a, double mid, double c) {
+    return mid >= std::max(a, c) ? static_cast<float>(std::clamp(vertex(a, mid, c, h), -double(h), double(h))) : 0.0f;
+  };
+  x += finer(score(x - h, y), score(x, y), score(x + h, y));
+  y += finer(score(x, y - h), score(x, y), score(x, y + h));
   return cv::Point2f(x, y);
 }
 

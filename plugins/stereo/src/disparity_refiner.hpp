@@ -19,8 +19,8 @@ struct RefineOptions {
 class DisparityRefiner {
  public:
   explicit DisparityRefiner(RefineOptions o = {}) : o_(o) {}
-  // The right-image position of `left_px`, refined from `seed`; nullopt when the peak is on the search border
-  // (the seed was off) or weaker than min_score. Both images 8-bit grey, rectified.
+  // The right-image position of `left_px`, refined from `seed`; nullopt when the peak is on the search border, in
+  // a row or a column (the seed was off), or weaker than min_score. Both images 8-bit grey, rectified.
   std::optional<cv::Point2f> refine(const cv::Mat& left, const cv::Mat& right, cv::Point2f left_px,
                                     cv::Point2f seed) const;
 
