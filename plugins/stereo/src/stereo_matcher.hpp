@@ -14,8 +14,8 @@ namespace lvio::stereo {
 
 struct StereoOptions {
   // Zncc: on a rectified pair the KLT match is refined by ZNCC (disparity_refiner.hpp); a distorted pair keeps
-  // KLT's. Not the default: on drive_0013 it lowers the disparity deficit against the Velodyne (-0.23 -> -0.17 px
-  // on the left half) but the trajectory is worse (stereo ATE 0.324 -> 0.356 m, end-point ratio 1.015 -> 1.019).
+  // KLT's. Not the default: on drive_0013 it lowers the disparity deficit against the Velodyne (-0.30 -> -0.23 px
+  // on the left half) but stereo alone gets worse (ATE 0.324 -> 0.352 m, end-point ratio 1.015 -> 1.018).
   enum class Disparity { Zncc, Klt } disparity = Disparity::Klt;
   RefineOptions refine;
   double epipolar_tolerance = 1.5;  // px, distance of the right point from the epipolar line

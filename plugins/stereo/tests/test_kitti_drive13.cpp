@@ -174,7 +174,7 @@ TEST(KittiDrive13, ZnccDisparityIsLessBiasedThanKltAgainstTheVelodyne) {
   ASSERT_GT(left_half.size(), 30u);
   ASSERT_GT(right_half.size(), 30u);
   const double l = median(left_half), r = median(right_half);
-  // The target is |l| <= 0.1 px; measured -0.18 px (KLT -0.30 px). Until the rest of the deficit is found, ZNCC is
+  // The target is |l| <= 0.1 px; measured -0.23 px (KLT -0.30 px). Until the rest of the deficit is found, ZNCC is
   // held to doing better than KLT on each half.
   EXPECT_LT(std::abs(l), std::abs(median(klt.left_half)));
   EXPECT_LT(std::abs(r), std::abs(median(klt.right_half)));
