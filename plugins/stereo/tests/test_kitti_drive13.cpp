@@ -34,6 +34,37 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+// The scan's depth at each left-image pixel: the nearest return projecting into it (a sparse z-buffer). With the
+// car's `speed` (m/s, straight ahead along the scanner's x), each return is first brought to the image's time: the
+// HDL-64 spins clockwise seen from above and the camera fires as it faces forward, so a return at azimuth phi (left
+// positive) was measured phi / 2 pi of a 0.1 s turn before the image.
+cv::Mat scan_depth(const PointCloud& cloud, const StereoRig& rig, const Eigen::Isometry3d& T_cam_velo, double speed = 0) {
+  cv::Mat zbuf(rig.left.height(), rig.left.width(), CV_32F, cv::Scalar(0));
+  for (const LidarPoint& p : cloud.points) {
+    const double dt = -std::atan2(p.y, p.x) / (2 * M_PI) * 0.1;  // s after the image
+    const Eigen::Vector3d P = T_cam_velo * Eigen::Vector3d(p.x + speed * dt, p.y, p.z);
+    const auto px = rig.left.project(P);
+    if (!px || !rig.left.in_image(*px)) continue;
+    float& z = zbuf.at<float>(static_cast<int>(px->y()), static_cast<int>(px->x()));
+    if (z == 0 || P.z() < z) z = static_cast<float>(P.z());
+  }
+  return zbuf;
+}
+
+// The median of the scan's returns within 1 px of a pixel, where at least two agree within 2 % (no depth edge).
+std::optional<double> consistent_depth(const cv::Mat& zbuf, const cv::Point2f& pixel) {
+  std::vector<double> z;
+  const int u = static_cast<int>(pixel.x), v = static_cast<int>(pixel.y);
+  for (int dv = -1; dv <= 1; ++dv)
+    for (int du = -1; du <= 1; ++du)
+      if (v + dv >= 0 && v + dv < zbuf.rows && u + du >= 0 && u + du < zbuf.cols && zbuf.at<float>(v + dv, u + du) > 0)
+        z.push_back(zbuf.at<float>(v + dv, u + du));
+  if (z.size() < 2) return std::nullopt;
+  const auto [lo, hi] = std::minmax_element(z.begin(), z.end());
+  if (*hi - *lo > 0.02 * *lo) return std::nullopt;
+  return median(z);
+}
+
 TEST(KittiDrive13, StereoDepthAgreesWithTheVelodyne) {
   LVIO_REQUIRE_DATA(kDrive);
   Drive d;
@@ -54,15 +85,7 @@ TEST(KittiDrive13, StereoDepthAgreesWithTheVelodyne) {
       continue;
     }
     if (m->channel != "stereo" || !cloud || frames++ % 5) continue;
-    // The scan's depth at each pixel: the nearest return projecting into it (a sparse z-buffer).
-    cv::Mat zbuf(rig.left.height(), rig.left.width(), CV_32F, cv::Scalar(0));
-    for (const LidarPoint& p : cloud->points) {
-      const Eigen::Vector3d P = T_cam_velo * Eigen::Vector3d(p.x, p.y, p.z);
-      const auto px = rig.left.project(P);
-      if (!px || !rig.left.in_image(*px)) continue;
-      float& z = zbuf.at<float>(static_cast<int>(px->y()), static_cast<int>(px->x()));
-      if (z == 0 || P.z() < z) z = static_cast<float>(P.z());
-    }
+    const cv::Mat zbuf = scan_depth(*cloud, rig, T_cam_velo);
     const auto& pair = std::get<StereoImages>(m->payload);
     const cv::Mat left = wrap(pair.left), right = wrap(pair.right);
     const Features f = extractor.extract(left);
@@ -71,17 +94,7 @@ TEST(KittiDrive13, StereoDepthAgreesWithTheVelodyne) {
     const auto matches = matcher.match(klt.pyramid(left), klt.pyramid(right), px);
     for (std::size_t i = 0; i < matches.size(); ++i) {
       if (!matches[i] || matches[i]->depth > 30) continue;
-      // Lidar returns within 1 px; keep only points where the scan agrees with itself (no depth edge there).
-      std::vector<double> z;
-      const int u = static_cast<int>(px[i].x), v = static_cast<int>(px[i].y);
-      for (int dv = -1; dv <= 1; ++dv)
-        for (int du = -1; du <= 1; ++du)
-          if (v + dv >= 0 && v + dv < zbuf.rows && u + du >= 0 && u + du < zbuf.cols && zbuf.at<float>(v + dv, u + du) > 0)
-            z.push_back(zbuf.at<float>(v + dv, u + du));
-      if (z.size() < 2) continue;
-      const auto [lo, hi] = std::minmax_element(z.begin(), z.end());
-      if (*hi - *lo > 0.02 * *lo) continue;
-      ratios.push_back(matches[i]->depth / median(z));
+      if (const auto z = consistent_depth(zbuf, px[i])) ratios.push_back(matches[i]->depth / *z);
     }
   }
   ASSERT_GT(ratios.size(), 50u);
@@ -96,10 +109,9 @@ TEST(KittiDrive13, StereoDepthAgreesWithTheVelodyne) {
 }
 
 // The stereo matcher's disparity against the Velodyne's, in pixels, for features whose scan depth is 10-40 m and
-// agrees with itself within 1 px (no depth edge). The scan is first brought to the camera's trigger time: the
-// HDL-64 spins clockwise seen from above and the camera fires as it faces forward, so a point at azimuth phi (left
-// positive) was measured phi / 2 pi of a 0.1 s turn before the image, and the car (10-12.5 m/s here, nearly
-// straight) has moved on since. Without that, KLT's right half looked 0.12 px shorter of disparity than its left.
+// agrees with itself within 1 px (no depth edge). The scan is first brought to the image's time (scan_depth, with
+// the ground truth's speed, 10-12.5 m/s here, nearly straight). Without that, KLT's right half looked 0.12 px
+// shorter of disparity than its left.
 struct DisparityErrors {
   std::vector<double> left_half, right_half;  // px, stereo - Velodyne
 };
@@ -130,15 +142,7 @@ DisparityErrors disparity_errors(StereoOptions::Disparity mode) {
     const auto before = std::prev(after);
     const double speed = (after->pose.translation() - before->pose.translation()).norm() /
                          to_seconds(after->stamp - before->stamp);
-    cv::Mat zbuf(rig.left.height(), rig.left.width(), CV_32F, cv::Scalar(0));
-    for (const LidarPoint& p : cloud->points) {
-      const double dt = -std::atan2(p.y, p.x) / (2 * M_PI) * 0.1;  // s after the image
-      const Eigen::Vector3d P = T_cam_velo * Eigen::Vector3d(p.x + speed * dt, p.y, p.z);
-      const auto px = rig.left.project(P);
-      if (!px || !rig.left.in_image(*px)) continue;
-      float& z = zbuf.at<float>(static_cast<int>(px->y()), static_cast<int>(px->x()));
-      if (z == 0 || P.z() < z) z = static_cast<float>(P.z());
-    }
+    const cv::Mat zbuf = scan_depth(*cloud, rig, T_cam_velo, speed);
     const auto& pair = std::get<StereoImages>(m->payload);
     const cv::Mat left = wrap(pair.left), right = wrap(pair.right);
     const Features f = extractor.extract(left);
@@ -147,16 +151,9 @@ DisparityErrors disparity_errors(StereoOptions::Disparity mode) {
     const auto matches = matcher.match(klt.pyramid(left), klt.pyramid(right), px);
     for (std::size_t i = 0; i < matches.size(); ++i) {
       if (!matches[i]) continue;
-      std::vector<double> z;
-      const int u = static_cast<int>(px[i].x), v = static_cast<int>(px[i].y);
-      for (int dv = -1; dv <= 1; ++dv)
-        for (int du = -1; du <= 1; ++du)
-          if (v + dv >= 0 && v + dv < zbuf.rows && u + du >= 0 && u + du < zbuf.cols && zbuf.at<float>(v + dv, u + du) > 0)
-            z.push_back(zbuf.at<float>(v + dv, u + du));
-      if (z.size() < 2) continue;
-      const auto [lo, hi] = std::minmax_element(z.begin(), z.end());
-      const double zl = median(z);
-      if (*hi - *lo > 0.02 * *lo || zl < 10 || zl > 40) continue;
+      const auto z = consistent_depth(zbuf, px[i]);
+      if (!z || *z < 10 || *z > 40) continue;
+      const double zl = *z;
       (px[i].x < rig.left.width() / 2.0 ? e.left_half : e.right_half).push_back(fb / matches[i]->depth - fb / zl);
     }
   }
