@@ -77,8 +77,8 @@ const ParamTable<PluginOptions>& table() {
                         "rows of the published feature grid", 1, 256)
           .integer<int>("grid_cols", [](F o) -> int& { return o.odometry.grid_cols; }, "cells",
                         "columns of the published feature grid", 1, 256)
-          .integer("threads", &O::threads, "threads", "OpenCV threads (the core already runs one thread per plugin)", 1,
-                   64);
+          .integer("threads", &O::threads, "threads",
+                   "OpenCV threads for KLT, ORB and PnP (the tracks do not depend on the count)", 1, 64);
   return t;
 }
 

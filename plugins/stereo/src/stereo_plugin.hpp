@@ -25,7 +25,7 @@ class StereoPlugin final : public Plugin {
 struct PluginOptions {
   OdometryOptions odometry;
   double huber_px = 1.0;  // Huber threshold of the visual family
-  int threads = 1;        // OpenCV threads
+  int threads = 2;        // OpenCV threads: the stereo thread is a threaded run's critical path
 };
 // The options a validated parameter set describes, filled by name (shared with the tests and the benchmark).
 PluginOptions plugin_options_from(const Params& p);
