@@ -25,6 +25,7 @@ add_library(lvio_core SHARED
   src/threaded_executor.cpp
   src/trajectory_io.cpp
   src/trajectory_recorder.cpp
+  src/frame_gaps.cpp
   src/transaction.cpp)
 add_library(lvio::core ALIAS lvio_core)
 set_target_properties(lvio_core PROPERTIES OUTPUT_NAME lvio_core EXPORT_NAME core)

@@ -74,7 +74,7 @@ TEST(ParamTable, AnEnumDefaultThatIsNoneOfItsValuesIsRefused) {
 }
 
 // The core's own tables: an empty config gives the structs' defaults back, field for field.
-TEST(ParamTable, TheSchedulerAndGraphSpecsAreTheirStructsDefaults) {
+TEST(ParamTable, TheSchedulerOutputAndGraphSpecsAreTheirStructsDefaults) {
   const Params sched = resolve_params(nullptr, System::scheduler_specs(), "scheduler");
   const SchedulerSettings s;
   EXPECT_EQ(sched.get_bool("deterministic"), s.deterministic);
@@ -84,6 +84,9 @@ TEST(ParamTable, TheSchedulerAndGraphSpecsAreTheirStructsDefaults) {
   EXPECT_EQ(sched.get_double("late_threshold"), s.late_threshold_s);
   EXPECT_EQ(sched.get_double("max_lag"), s.max_lag_s);
   EXPECT_EQ(sched.get_double("solve_wait"), s.solve_wait_s);
+  const Params out = resolve_params(nullptr, System::output_specs(), "output");
+  EXPECT_EQ(out.get_string("trajectory_from"), s.trajectory_from);
+  EXPECT_EQ(out.get_double("max_predicted"), s.max_predicted_s);
   const Params graph = resolve_params(nullptr, System::graph_specs(), "graph");
   const SolverSettings g;
   EXPECT_EQ(graph.get_int("window_size"), g.window_size);

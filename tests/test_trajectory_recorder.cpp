@@ -1,6 +1,8 @@
-// The written trajectory: one plugin's frames, with another's filling in only while that one is silent.
+// The written trajectory: one plugin's frames, with another's filling in only while that one is silent, and the
+// pose predictor's where no plugin had input (FrameGaps says which stamps).
 #include <gtest/gtest.h>
 
+#include "frame_gaps.hpp"
 #include "trajectory_recorder.hpp"
 
 namespace lvio {
@@ -43,6 +45,43 @@ TEST(TrajectoryRecorder, TheConfiguredPluginIsTheMainOne) {
   r.report("lidar", 100 * kMs, at_x(1));
   r.report("stereo", 200 * kMs, at_x(2));
   EXPECT_EQ(stamps(r), (std::vector<Timestamp>{0, 100 * kMs}));
+}
+
+TEST(FrameGaps, MissedStampsAreOnTheInputsGridOnceTheStreamIsHalfAPeriodPast) {
+  FrameGaps g(500 * kMs);
+  EXPECT_TRUE(g.missed(1000 * kMs).empty());  // no input yet: no period
+  g.input(0);
+  g.input(100 * kMs);
+  g.input(300 * kMs);  // one dropped: the period stays 100 ms
+  EXPECT_EQ(g.period(), 100 * kMs);
+  EXPECT_TRUE(g.missed(440 * kMs).empty());  // the frame at 400 may still come
+  EXPECT_EQ(g.missed(450 * kMs), (std::vector<Timestamp>{400 * kMs}));
+  EXPECT_TRUE(g.missed(460 * kMs).empty());  // each stamp once
+  // Up to 500 ms after the last input, however far the stream goes.
+  EXPECT_EQ(g.missed(2000 * kMs), (std::vector<Timestamp>{500 * kMs, 600 * kMs, 700 * kMs, 800 * kMs}));
+  g.input(2000 * kMs);  // back: the grid restarts from it
+  EXPECT_TRUE(g.missed(2140 * kMs).empty());
+  EXPECT_EQ(g.missed(2150 * kMs), (std::vector<Timestamp>{2100 * kMs}));
+}
+
+TEST(TrajectoryRecorder, PredictedFramesFillWhatNoPluginReportedAndAreFlagged) {
+  FactorGraph graph;
+  TrajectoryRecorder r(graph, "");
+  constexpr Timestamp kHalf = 50 * kMs;
+  r.report("stereo", 0, at_x(0));
+  r.report("stereo", 100 * kMs, at_x(1));
+  r.add_predicted(100 * kMs, at_x(9), kHalf);  // a reported frame is there: ignored
+  for (Timestamp s = 200; s <= 500; s += 100) r.add_predicted(s * kMs, at_x(static_cast<double>(s) / 100), kHalf);
+  r.report("lidar", 520 * kMs, at_x(5.2));  // a measured fill-in overrides the prediction within half a period
+  r.report("stereo", 600 * kMs, at_x(6));
+  r.report("stereo", 150 * kMs, at_x(1.5));  // a threaded plugin's late report goes in stamp order
+  EXPECT_EQ(stamps(r), (std::vector<Timestamp>{0, 100 * kMs, 150 * kMs, 200 * kMs, 300 * kMs, 400 * kMs, 520 * kMs,
+                                                600 * kMs}));
+  const auto spans = r.predicted_spans();
+  ASSERT_EQ(spans.size(), 1u);
+  EXPECT_EQ(spans[0].first, 200 * kMs);
+  EXPECT_EQ(spans[0].last, 400 * kMs);
+  EXPECT_EQ(spans[0].frames, 3u);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <set>
 
 #include "executor.hpp"
+#include "frame_gaps.hpp"
 #include "global_optimizer.hpp"
 #include "lvio/host/config.hpp"
 #include "stream_merger.hpp"
@@ -31,6 +32,7 @@ struct Scheduler::Impl final : SlotHost {
         global_optimizer(graph_, poses_),
         settings(std::move(s)),
         recorder(g, settings.trajectory_from),
+        frame_gaps(from_seconds(settings.max_predicted_s)),
         merger(timings, warnings, settings.silence_timeout_s),
         trigger([this] { executor->request_solve(false); }) {
     const Executor::Work work{[this](bool global) { optimize(global); },
@@ -161,6 +163,35 @@ struct Scheduler::Impl final : SlotHost {
       }
   }
 
+  // Frames the trajectory's plugin never got, its input silent (a camera outage), come from the pose predictor
+  // when there is one, each flagged as predicted, with one warning per outage.
+  void predict_missed_frames(const Measurement& m) {
+    const std::string main = recorder.main();
+    if (main.empty()) return;
+    if (!main_slot || main_slot->instance_name() != main) {
+      main_slot = nullptr;
+      for (auto& slot : slots)
+        if (slot->instance_name() == main) main_slot = slot.get();
+      if (!main_slot) return;
+    }
+    for (const auto& [channel, callback] : main_slot->subscriptions())
+      if (channel == m.channel) {
+        frame_gaps.input(m.stamp);
+        predicting = false;
+        return;
+      }
+    for (Timestamp s : frame_gaps.missed(m.stamp)) {
+      const auto pose = predict_pose(s);
+      if (!pose) continue;
+      if (!predicting)
+        warnings.warn("trajectory.predicted", "no input for '" + main + "' after t=" +
+                                                  std::to_string(to_seconds(s - frame_gaps.period())) +
+                                                  " s: frames predicted (summary.json: predicted_spans)");
+      predicting = true;
+      recorder.add_predicted(s, *pose, frame_gaps.period() / 2);
+    }
+  }
+
   void check_channels() const {
     std::set<std::string> published = merger.published();
     for (auto& slot : slots) published.insert(slot->outputs().begin(), slot->outputs().end());
@@ -192,6 +223,7 @@ struct Scheduler::Impl final : SlotHost {
       stats.last_stamp = m->stamp;
       dispatch(m, true, executor->pace(m->stamp));
       executor->dispatched();
+      predict_missed_frames(*m);
       if (progress) progress(recorder.frame_count(), m->stamp);
     }
     executor->quiesce();
@@ -212,6 +244,7 @@ struct Scheduler::Impl final : SlotHost {
     stats.realtime_factor = stats.wall_s > 0 ? span / stats.wall_s : 0;
     stats.trajectory = recorder.trajectory();
     stats.frames = stats.trajectory.size();
+    stats.predicted = recorder.predicted_spans();
     return stats;
   }
 
@@ -223,6 +256,9 @@ struct Scheduler::Impl final : SlotHost {
   TimingTable timings;
   WarningLog warnings;
   TrajectoryRecorder recorder;
+  FrameGaps frame_gaps;                // the dispatching thread's own
+  PluginSlot* main_slot = nullptr;     // the recorder's main plugin, once known
+  bool predicting = false;             // in an outage that got a predicted frame
   StreamMerger merger;
   SolveTrigger trigger;  // asks for a local solve whenever the oldest waiting keyframes have all their answers
   std::vector<std::unique_ptr<PluginSlot>> slots;

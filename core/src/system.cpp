@@ -55,6 +55,18 @@ void configuring(const PluginLibrary& lib, const std::string& path, Fn&& fn) {
 namespace {
 
 // The scheduler's and the window's settings, bound by name to their parameters; the defaults are the structs'.
+const ParamTable<SchedulerSettings>& output_table() {
+  using S = SchedulerSettings;
+  static const ParamTable<S> table =
+      ParamTable<S>()
+          .text("trajectory_from", &S::trajectory_from, "plugin whose frames are output (empty: the first to report)")
+          .real("max_predicted", &S::max_predicted_s, "s",
+                "longest stretch without that plugin's input that the pose predictor (the IMU) fills with flagged "
+                "frames (0: none)",
+                0);
+  return table;
+}
+
 const ParamTable<SchedulerSettings>& scheduler_table() {
   using S = SchedulerSettings;
   static const ParamTable<S> table =
@@ -98,6 +110,7 @@ const ParamTable<SolverSettings>& graph_table() {
 }  // namespace
 
 std::vector<ParamSpec> System::scheduler_specs() { return scheduler_table().specs(); }
+std::vector<ParamSpec> System::output_specs() { return output_table().specs(); }
 std::vector<ParamSpec> System::graph_specs() { return graph_table().specs(); }
 
 std::vector<ParamSpec> System::family_specs() {
@@ -124,13 +137,12 @@ System::System(ConfigNode config, const SystemOptions& options) : config_(std::m
   const Params sched = resolve_params(config_.find("scheduler"), scheduler_specs(), "scheduler");
   const Params graph = resolve_params(config_.find("graph"), graph_specs(), "graph", {"families"});
   const ConfigNode* output = config_.find("output");
-  const Params out =
-      resolve_params(output, {ParamSpec::text("trajectory_from", "", "plugin whose frames are output")}, "output");
+  const Params out = resolve_params(output, output_specs(), "output");
 
   SchedulerSettings ss = scheduler_table().fill(sched);
   if (options.deterministic) ss.deterministic = *options.deterministic;
   if (options.rate) ss.rate = *options.rate;
-  ss.trajectory_from = out.get_string("trajectory_from");
+  ss = output_table().fill(out, ss);
 
   SolverSettings gs = graph_table().fill(graph);
   if (ss.deterministic) gs.num_threads = 1;

@@ -5,7 +5,7 @@
                      --check 'ate_rmse_m<=0.5' --check 'endpoint_drift_pct<=1' ...
 
 Figures: ate_rmse_m (se3-aligned), endpoint_drift_pct (final position error relative to the first pose, over the
-ground-truth path length), kitti_t_pct and kitti_r_deg_per_m (devkit, 100..800 m), rpe_rot_deg, frames, realtime, baseline_ate_rmse_m and
+ground-truth path length), kitti_t_pct and kitti_r_deg_per_m (devkit, 100..800 m), rpe_rot_deg, frames, predicted_frames (frames the pose predictor stood in for), realtime, baseline_ate_rmse_m and
 baseline_kitti_t_pct (--baseline: another run scored the same way; a bound may name a figure),
 and any module counter as counter:MODULE.NAME (0 when the module never counted it). All are printed on one line
 so the test log keeps them.
@@ -109,6 +109,7 @@ def main():
         "rpe_rot_deg": ev["rpe"]["rotation_deg"]["rmse"],
         "endpoint_drift_pct": endpoint_drift_pct(read_tum(gt), read_tum(f"{a.out}/trajectory.tum")),
         "frames": summary["frames"],
+        "predicted_frames": summary["predicted_frames"],
         "keyframes": summary["keyframes"],
         "realtime": summary["realtime_factor"],
         "path_m": ev["path_length_m"]["ground_truth"],

@@ -45,14 +45,14 @@ case "$case" in
     ;;
   sim_faults)
     # A 2 s IMU dropout at 10 s (the IMU re-initializes over the next 10 keyframes) and a 1 s camera blackout at
-    # 26 s, bridged by the IMU's prediction. Twice, to check that deterministic mode repeats itself bit for bit.
+    # 26 s, bridged by the IMU's prediction: its 10 frames are the IMU's, flagged. Twice, to check that deterministic mode repeats itself bit for bit.
     need "$data/kitti_odometry/poses/00.txt"
     sim faults --frames 340 --drop imu:10:12 --drop camera:26:27
     for run in a b; do
       "${score[@]}" --config "$src/configs/sim_stereo_imu.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
         --out "$work/faults_$run" --check 'ate_rmse_m<=1.0' \
         --check 'counter:stereo.tracking_losses==0' --check 'counter:imu.gaps==1' --check 'counter:imu.initialized==2' \
-        --check 'frames>=330'
+        --check 'frames==340' --check 'predicted_frames==10'
     done
     cmp "$work/faults_a/trajectory.tum" "$work/faults_b/trajectory.tum" ||
       { echo "FAIL: deterministic mode gave two different trajectories"; exit 1; }

@@ -58,6 +58,15 @@ void write_outputs(const std::string& dir, const std::string& config_path, Syste
   summary["mode"] = settings.deterministic ? "deterministic" : (settings.rate > 0 ? "realtime" : "max");
   if (!settings.deterministic && settings.rate > 0) summary["rate"] = settings.rate;
   summary["frames"] = stats.frames;
+  // Frames no plugin measured (the trajectory's plugin had no input): the pose predictor's, so not a measurement.
+  nlohmann::json predicted = nlohmann::json::array();
+  std::size_t predicted_frames = 0;
+  for (const PredictedSpan& p : stats.predicted) {
+    predicted.push_back({{"first", format_stamp(p.first)}, {"last", format_stamp(p.last)}, {"frames", p.frames}});
+    predicted_frames += p.frames;
+  }
+  summary["predicted_frames"] = predicted_frames;
+  summary["predicted_spans"] = predicted;
   summary["keyframes"] = stats.keyframes;
   summary["measurements"] = stats.measurements;
   summary["rejected_measurements"] = stats.rejected;

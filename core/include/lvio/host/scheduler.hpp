@@ -25,8 +25,16 @@ struct SchedulerSettings {
   std::size_t queue_capacity = 64;  // pending measurements per plugin before real-time playback drops the oldest
   double late_threshold_s = 0.1;    // a measurement handled this long after its playback time counts as late
   std::string trajectory_from;      // plugin whose frame poses form the trajectory; empty = first that reports
+  double max_predicted_s = 5.0;     // longest stretch without that plugin's input bridged by predicted poses
   double max_lag_s = 0.3;           // as fast as possible: no plugin runs more than this far ahead of another (0: off)
   double solve_wait_s = 1.0;        // threaded: how long a keyframe's creator waits for its solve before going on
+};
+
+// Consecutive trajectory frames that no plugin measured: the pose predictor's (the IMU's) while the trajectory's
+// plugin had no input.
+struct PredictedSpan {
+  Timestamp first = 0, last = 0;
+  std::size_t frames = 0;
 };
 
 struct RunStats {
@@ -42,6 +50,7 @@ struct RunStats {
   double wall_s = 0;
   double realtime_factor = 0;  // data duration / wall time
   std::vector<StampedPose> trajectory;
+  std::vector<PredictedSpan> predicted;  // which of its frames were predicted
 };
 
 class Scheduler {

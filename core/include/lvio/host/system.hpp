@@ -34,6 +34,7 @@ class System {
 
   static std::vector<ParamSpec> scheduler_specs();
   static std::vector<ParamSpec> graph_specs();
+  static std::vector<ParamSpec> output_specs();
   static std::vector<ParamSpec> family_specs();
 
  private:
