@@ -13,6 +13,7 @@ add_library(lvio_stereo_frontend STATIC
   src/feature_grid.cpp
   src/stereo_odometry.cpp
   src/keyframe.cpp
+  src/relocalization.cpp
   src/window.cpp
   src/stereo_plugin.cpp)
 target_include_directories(lvio_stereo_frontend PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -25,13 +25,13 @@ KeyframeState StereoOdometry::initial_state(Timestamp stamp, const Eigen::Isomet
   return s;
 }
 
-std::vector<std::pair<std::size_t, LandmarkId>> StereoOdometry::refind(const Features& f,
-                                                                       const Eigen::Isometry3d& T_world_body) {
+StereoOdometry::MapMatches StereoOdometry::refind(const Features& f, const Eigen::Isometry3d& T_world_body,
+                                                 double radius) {
   ScopedTimer t(ctx_.diagnostics(), "refind");
   std::unordered_set<LandmarkId> tracked;
   for (const Track& tr : tracks_) tracked.insert(tr.landmark);
   const Eigen::Isometry3d T_cam_world = (T_world_body * rig_.T_body_left).inverse();
-  const double r2 = o_.refind_radius * o_.refind_radius;
+  const double r2 = radius * radius;
   // Per keypoint, the best landmark claiming it and that claim's distance.
   std::vector<std::pair<int, LandmarkId>> claim(f.keypoints.size(), {256, 0});
   for (auto& [id, l] : map_.all()) {
@@ -55,10 +55,9 @@ std::vector<std::pair<std::size_t, LandmarkId>> StereoOdometry::refind(const Fea
     if (best >= o_.refind_max_hamming || best >= o_.refind_ratio * second) continue;
     if (best < claim[best_k].first) claim[best_k] = {best, id};
   }
-  std::vector<std::pair<std::size_t, LandmarkId>> out;
+  MapMatches out;
   for (std::size_t k = 0; k < claim.size(); ++k)
     if (claim[k].second != 0) out.emplace_back(k, claim[k].second);
-  ctx_.diagnostics().count("refound", static_cast<std::int64_t>(out.size()));
   return out;
 }
 
@@ -115,7 +114,7 @@ void StereoOdometry::add_landmark(KeyframeId kf, const Eigen::Isometry3d& T_worl
   tracks_.push_back({map_.add(std::move(l)), p.pixel});
 }
 
-bool StereoOdometry::make_keyframe(Timestamp stamp, const Eigen::Isometry3d& T_world_body, const Pyramid& left_pyr,
+bool StereoOdometry::make_keyframe(Timestamp stamp, Eigen::Isometry3d& T_world_body, const Pyramid& left_pyr,
                                    const cv::Mat& left, const cv::Mat& right, bool restart) {
   ScopedTimer t(ctx_.diagnostics(), "keyframe");
   const Pyramid right_pyr = klt_.pyramid(right);
@@ -140,7 +139,18 @@ bool StereoOdometry::make_keyframe(Timestamp stamp, const Eigen::Isometry3d& T_w
     }
     tracked_stereo = stereo_.match(left_pyr, right_pyr, pixels, depths);
   }
-  const auto refound = restart ? std::vector<std::pair<std::size_t, LandmarkId>>{} : refind(f, T_world_body);
+  // A restart with a predictor is still in the map's frame: relocalize against it. Without one, the map's frame is
+  // lost and the restart is a new segment.
+  MapMatches refound;
+  if (!restart) {
+    refound = refind(f, T_world_body, o_.refind_radius);
+  } else if (predictor_active_) {
+    if (auto r = relocalize(f, T_world_body)) {
+      T_world_body = r->T_world_body;
+      refound = std::move(r->matches);
+    }
+  }
+  ctx_.diagnostics().count("refound", static_cast<std::int64_t>(refound.size()));
   std::vector<bool> used(f.keypoints.size(), false);
   for (const auto& [k, id] : refound) used[k] = true;
   const std::vector<NewPoint> fresh = new_points(f, used, left_pyr, right_pyr);

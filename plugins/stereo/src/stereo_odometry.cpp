@@ -90,6 +90,17 @@ void StereoOdometry::on_frame(Timestamp stamp, const cv::Mat& left, const cv::Ma
   Pyramid pyramid = klt_.pyramid(left);
   const Eigen::Isometry3d T_pred = predict(stamp, &predictor_active_);
   Eigen::Isometry3d T = T_pred;
+  const double gap = history_.empty() ? 0.0 : to_seconds(stamp - history_.last().stamp);
+  if (initialized_ && predictor_active_ && gap > o_.max_frame_gap) {
+    // KLT's templates are as old as the gap, and the predictor carried the pose through it: restart there and
+    // relocalize against the map (make_keyframe). Without a predictor KLT from constant velocity is the best bet.
+    ctx_.diagnostics().count("gap_restarts");
+    ctx_.diagnostics().warn("image_gap", "no images for " + std::to_string(gap) + " s before t = " +
+                                             std::to_string(to_seconds(stamp)) +
+                                             " s; restarting from the predicted pose");
+    tracks_.clear();
+    initialized_ = false;
+  }
   if (initialized_) {
     track(pyramid, T_pred);
     std::optional<Eigen::Isometry3d> verified;

@@ -30,6 +30,8 @@ struct OdometryOptions {
   double refind_radius = 15;         // px around a landmark's projection
   int refind_max_hamming = 50;       // bits
   double refind_ratio = 0.8;
+  double relocalize_radius = 80;     // px around a landmark's projection into a restart's predicted pose
+  double max_frame_gap = 2.0;        // s without images after which KLT's templates are too old: restart
   double max_residual_px = 3.0;      // px, observations worse than this after a solve are dropped
   bool right_factors = true;         // right-camera factors at observing keyframes
   int grid_rows = 4, grid_cols = 12;
@@ -66,12 +68,22 @@ class StereoOdometry {
   void lose_tracking(Timestamp stamp, const char* why);
 
   // keyframe.cpp: new keyframes and their factors.
-  bool make_keyframe(Timestamp stamp, const Eigen::Isometry3d& T_world_body, const Pyramid& left_pyr,
-                     const cv::Mat& left, const cv::Mat& right, bool restart);
+  // A restart's pose may be corrected by relocalization: `T_world_body` is in-out.
+  bool make_keyframe(Timestamp stamp, Eigen::Isometry3d& T_world_body, const Pyramid& left_pyr, const cv::Mat& left,
+                     const cv::Mat& right, bool restart);
   std::vector<NewPoint> new_points(const Features& f, const std::vector<bool>& used, const Pyramid& left_pyr,
                                    const Pyramid& right_pyr);
-  // Keypoint index -> landmark, for landmarks of the local map that KLT does not track.
-  std::vector<std::pair<std::size_t, LandmarkId>> refind(const Features& f, const Eigen::Isometry3d& T_world_body);
+  // Keypoint index -> landmark, for landmarks of the local map that KLT does not track, matched by descriptor within
+  // `radius` px of their projection.
+  using MapMatches = std::vector<std::pair<std::size_t, LandmarkId>>;
+  MapMatches refind(const Features& f, const Eigen::Isometry3d& T_world_body, double radius);
+  // relocalization.cpp: a restart's pose against the map, when the map shares the predictor's frame.
+  struct Relocalized {
+    Eigen::Isometry3d T_world_body;
+    MapMatches matches;
+  };
+  std::optional<Relocalized> relocalize(const Features& f, const Eigen::Isometry3d& T_world_body_pred);
+  std::optional<PnpResult> pnp(const Features& f, const MapMatches& matches, const Eigen::Isometry3d& T_world_body);
   void observe(Landmark& l, KeyframeId kf, const cv::Point2f& pixel, const std::optional<StereoMatch>& stereo,
                Transaction& tx);
   void add_landmark(KeyframeId kf, const Eigen::Isometry3d& T_world_body, const NewPoint& p, Transaction& tx);

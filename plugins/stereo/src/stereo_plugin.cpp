@@ -61,6 +61,10 @@ const ParamTable<PluginOptions>& table() {
                 "search radius around a lost landmark's projection", 0, 500)
           .integer<int>("refind_hamming", [](F o) -> int& { return o.odometry.refind_max_hamming; }, "bits",
                         "largest ORB distance of a re-found landmark", 1, 256)
+          .real("relocalize_radius", [](F o) -> double& { return o.odometry.relocalize_radius; }, "px",
+                "after a restart with a predictor: search radius around a landmark's predicted projection", 1, 1000)
+          .real("max_frame_gap", [](F o) -> double& { return o.odometry.max_frame_gap; }, "s",
+                "with a predictor, a longer silence of the camera restarts tracking from the predicted pose", 0, 1e6)
           .real("refind_ratio", [](F o) -> double& { return o.odometry.refind_ratio; }, "",
                 "best/second-best distance ratio of a re-found landmark", 0.1, 1)
           .real("pnp_reprojection", [](F o) -> double& { return o.odometry.pnp.reprojection; }, "px",
