@@ -66,7 +66,7 @@ case "$case" in
     need "$data/kitti_odometry/poses/00.txt"
     sim camera_drop --frames 300 --drop camera:15:18
     "${score[@]}" --config "$src/configs/sim_stereo_imu.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
-      --out "$work/camera_drop" --check 'ate_rmse_m<=0.45' --check 'frames==300' --check 'predicted_frames==30' \
+      --out "$work/camera_drop_run" --check 'ate_rmse_m<=0.45' --check 'frames==300' --check 'predicted_frames==30' \
       --check 'counter:stereo.gap_restarts==1' --check 'counter:stereo.tracking_losses==0'
     ;;
   kitti_raw_0013)
