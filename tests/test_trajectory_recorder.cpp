@@ -84,5 +84,21 @@ TEST(TrajectoryRecorder, PredictedFramesFillWhatNoPluginReportedAndAreFlagged) {
   EXPECT_EQ(spans[0].frames, 3u);
 }
 
+// The IMU drifted 1 m through the outage: the predicted frames are bent, in proportion to the time since the last
+// measured frame, to meet the first measured one after it.
+TEST(TrajectoryRecorder, APredictedRunMeetsTheMeasuredFrameAfterItWithoutAJump) {
+  FactorGraph graph;
+  TrajectoryRecorder r(graph, "");
+  r.report("stereo", 0, at_x(0));
+  r.report("stereo", 100 * kMs, at_x(1));
+  for (int k = 2; k <= 4; ++k) r.add_predicted(k * 100 * kMs, at_x(k), 50 * kMs);
+  r.report("stereo", 500 * kMs, at_x(6));  // the prediction was heading for x = 5
+  std::vector<double> x;
+  for (const auto& p : r.trajectory()) x.push_back(p.pose.translation().x());
+  const std::vector<double> expected{0, 1, 2.25, 3.5, 4.75, 6};
+  ASSERT_EQ(x.size(), expected.size());
+  for (std::size_t i = 0; i < x.size(); ++i) EXPECT_NEAR(x[i], expected[i], 1e-9) << i;
+}
+
 }  // namespace
 }  // namespace lvio

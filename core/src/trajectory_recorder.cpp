@@ -75,6 +75,31 @@ std::vector<StampedPose> TrajectoryRecorder::trajectory() const {
     f.pose.follow(graph_);
     out.push_back({f.stamp, f.pose.pose()});
   }
+  // A run of predicted frames ends where a measured frame disagrees with where the prediction was heading (the IMU
+  // drifted through the outage). The difference is spread over the run in proportion to time since the last
+  // measured frame, so the written trajectory has no jump at either end.
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    if (frames[i].kind != Kind::Predicted) continue;
+    std::size_t end = i;
+    while (end < frames.size() && frames[end].kind == Kind::Predicted) ++end;
+    const std::size_t first = i;
+    i = end;
+    if (end == frames.size()) continue;  // still predicting when the run ended: nothing to meet
+    const StampedPose& a = end - first >= 2 ? out[end - 2] : (first > 0 ? out[first - 1] : out[end - 1]);
+    const StampedPose& b = out[end - 1];
+    if (a.stamp >= b.stamp) continue;
+    const Eigen::Isometry3d expected = constant_velocity(a, b, out[end].stamp);
+    const Eigen::Vector3d dp = out[end].pose.translation() - expected.translation();
+    const Eigen::Quaterniond dq(out[end].pose.linear() * expected.linear().transpose());
+    const Timestamp start = first > 0 ? out[first - 1].stamp : out[first].stamp;
+    const double span = static_cast<double>(out[end].stamp - start);
+    for (std::size_t k = first; k < end; ++k) {
+      const double alpha = static_cast<double>(out[k].stamp - start) / span;
+      Eigen::Isometry3d& T = out[k].pose;
+      T.translation() += alpha * dp;
+      T.linear() = (Eigen::Quaterniond::Identity().slerp(alpha, dq) * Eigen::Quaterniond(T.linear())).toRotationMatrix();
+    }
+  }
   return out;
 }
 

@@ -62,7 +62,7 @@ case "$case" in
   sim_camera_drop)
     # A 3 s camera drop at 15 s, stereo + IMU (issue 11): every frame is written, the 30 in the gap predicted by the
     # IMU; tracking restarts at the IMU's pose when the images return. The clean run of these frames has an ATE of
-    # 0.21 m, this one 0.37 m (docs/benchmarks.md); the bound guards that, the issue's 1.5x is not met.
+    # 0.21 m, this one 0.35 m (docs/benchmarks.md); the bound guards that, the issue's 1.5x is not met.
     need "$data/kitti_odometry/poses/00.txt"
     sim camera_drop --frames 300 --drop camera:15:18
     "${score[@]}" --config "$src/configs/sim_stereo_imu.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
