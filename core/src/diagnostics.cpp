@@ -96,6 +96,47 @@ void Diagnostics::warn(const std::string& kind, const std::string& message) {
   warnings_.warn(owner_ + "." + kind, owner_ + ": " + message);
 }
 
+void Diagnostics::episode(const std::string& kind, std::int64_t stamp, bool degraded, const std::string& detail) {
+  std::string message;
+  {
+    std::lock_guard lock(mutex_);
+    Episode* current = nullptr;
+    for (auto it = episodes_.rbegin(); it != episodes_.rend(); ++it)
+      if (it->kind == kind) {
+        if (it->open) current = &*it;
+        break;
+      }
+    const auto seconds = [](std::int64_t t) { return std::to_string(static_cast<double>(t) * 1e-9); };
+    if (degraded) {
+      if (current) {
+        current->last = stamp;
+        ++current->updates;
+        return;
+      }
+      episodes_.push_back({kind, stamp, stamp, 1, detail, true});
+      health_ = Health::Degraded;
+      reason_ = kind + " since t=" + seconds(stamp) + " s" + (detail.empty() ? "" : ": " + detail);
+      message = reason_;
+    } else {
+      if (!current || stamp - current->last < kEpisodeGap) return;
+      current->open = false;
+      message = kind + " from t=" + seconds(current->first) + " to " + seconds(current->last) + " s (" +
+                std::to_string(current->updates) + " updates" + (current->detail.empty() ? "" : "; " + current->detail) +
+                ")";
+      if (reason_.rfind(kind + " since", 0) == 0) {
+        health_ = Health::Ok;
+        reason_.clear();
+      }
+    }
+  }
+  warn(kind, message);
+}
+
+std::vector<Episode> Diagnostics::episodes() const {
+  std::lock_guard lock(mutex_);
+  return episodes_;
+}
+
 Health Diagnostics::health() const {
   std::lock_guard lock(mutex_);
   return health_;

@@ -7,7 +7,8 @@
 Figures: ate_rmse_m (se3-aligned), endpoint_drift_pct (final position error relative to the first pose, over the
 ground-truth path length), kitti_t_pct and kitti_r_deg_per_m (devkit, 100..800 m), rpe_rot_deg, frames, predicted_frames (frames the pose predictor stood in for), realtime, baseline_ate_rmse_m and
 baseline_kitti_t_pct (--baseline: another run scored the same way; a bound may name a figure),
-and any module counter as counter:MODULE.NAME (0 when the module never counted it). All are printed on one line
+and any module counter as counter:MODULE.NAME (0 when the module never counted it), and the number of a module's
+degradation episodes of one kind as episodes:MODULE.KIND. All are printed on one line
 so the test log keeps them.
 """
 import argparse
@@ -131,6 +132,9 @@ def main():
         if name.startswith("counter:"):
             module, counter = name[len("counter:"):].split(".", 1)
             return summary["modules"].get(module, {}).get("counters", {}).get(counter, 0)
+        if name.startswith("episodes:"):
+            module, kind = name[len("episodes:"):].split(".", 1)
+            return sum(e["kind"] == kind for e in summary["modules"].get(module, {}).get("episodes", []))
         return fig[name]
 
     failed = []

@@ -5,7 +5,7 @@
 #   vio_run.sh BIN SRC WORK CASE
 #
 # CASE: sim_k00 (1000 frames of the simulator's KITTI 00 drive, stereo and stereo+IMU, KITTI devkit metric),
-# sim_faults (2 s IMU dropout, 1 s camera blackout, determinism), sim_camera_drop (3 s camera drop), kitti_raw_0013
+# sim_faults (2 s IMU dropout, 1 s camera blackout, determinism), sim_camera_drop (3 s camera drop), sim_texture_poor, kitti_raw_0013
 # (real drive_0013, stereo and stereo+IMU), kitti_odometry_0013 (drive_0013 laid out as an odometry sequence), euroc (real EuRoC V1_01 start);
 # lidar_sim_k00 (lidar+IMU, and stereo+lidar+IMU against vio_sim_k00's stereo+IMU run), lidar_sim_faults (a lidar-
 # degenerate corridor, a blind camera), lidar_kitti_raw_0013 (real drive_0013: lidar+IMU, stereo+lidar+IMU against
@@ -67,7 +67,17 @@ case "$case" in
     sim camera_drop --frames 300 --drop camera:15:18
     "${score[@]}" --config "$src/configs/sim_stereo_imu.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
       --out "$work/camera_drop_run" --check 'ate_rmse_m<=0.45' --check 'frames==300' --check 'predicted_frames==30' \
-      --check 'counter:stereo.gap_restarts==1' --check 'counter:stereo.tracking_losses==0'
+      --check 'counter:stereo.gap_restarts==1' --check 'counter:stereo.tracking_losses==0' \
+      --check 'episodes:stereo.texture_poor==0'
+    ;;
+  sim_texture_poor)
+    # Flat grey facades, ground and vegetation along 10-18 s (issue 11): tracking thins out to a third of its usual
+    # points for seconds, and ATE doubles (0.54 m against 0.21 m clean, docs/benchmarks.md). That must not be
+    # silent: the stereo plugin reports a texture_poor episode with its span (summary.json modules.stereo.episodes).
+    need "$data/kitti_odometry/poses/00.txt"
+    sim texture_poor --frames 300 --texture-poor 10:18
+    "${score[@]}" --config "$src/configs/sim_stereo_imu.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
+      --out "$work/texture_poor_run" --check 'frames==300' --check 'episodes:stereo.texture_poor>=1'
     ;;
   kitti_raw_0013)
     # Real KITTI raw, 60 synced frames (about 68 m, OXTS RTK ground truth); the synced OXTS IMU runs at 10 Hz.
@@ -129,19 +139,22 @@ case "$case" in
     sim corridor --frames 300 --lidar-degenerate 10:20
     "${score[@]}" --config "$src/configs/sim_lidar_imu.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
       --out "$work/corridor_lidar_imu" --check 'ate_rmse_m<=0.5' --check 'frames==300' \
-      --check 'counter:lidar.degenerate_scans>=1'
+      --check 'counter:lidar.degenerate_scans>=1' --check 'episodes:lidar.degenerate>=1'
     "${score[@]}" --config "$src/configs/sim_lidar.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
       --out "$work/corridor_lidar" --check 'ate_rmse_m<=0.5' --check 'frames==300' \
-      --check 'counter:lidar.degenerate_scans>=1'
+      --check 'counter:lidar.degenerate_scans>=1' --check 'episodes:lidar.degenerate>=1'
     # A straight, level 272 m corridor (3-37 s of a straight drive at 8 m/s): its middle is degenerate along the
-    # axis for the lidar, which must say so for most of it, and lidar + IMU must not run off.
+    # axis for the lidar, which must say so for most of it, in one episode (one warning, not one per keyframe), and
+    # lidar + IMU must not run off.
     /usr/bin/python3 -c "import sys; sys.stdout.writelines(f'1 0 0 0 0 1 0 0 0 0 1 {0.8 * i:.6f}\\n' for i in range(420))" \
       > "$work/straight_poses.txt"
     sim straight --trajectory "$work/straight_poses.txt" --frames 400 --lidar-degenerate 3:37
     "${score[@]}" --config "$src/configs/sim_lidar_imu.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
-      --out "$work/straight_lidar_imu" --check 'ate_rmse_m<=0.5' --check 'counter:lidar.degenerate_scans>=20'
+      --out "$work/straight_lidar_imu" --check 'ate_rmse_m<=0.5' --check 'counter:lidar.degenerate_scans>=20' \
+      --check 'episodes:lidar.degenerate==1'
     "${score[@]}" --config "$src/configs/sim_lidar.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
-      --out "$work/straight_lidar" --check 'ate_rmse_m<=0.5' --check 'counter:lidar.degenerate_scans>=20'
+      --out "$work/straight_lidar" --check 'ate_rmse_m<=0.5' --check 'counter:lidar.degenerate_scans>=20' \
+      --check 'episodes:lidar.degenerate==1'
     sim blind --frames 300 --drop camera:10:13
     "${score[@]}" --config "$src/configs/sim_stereo_lidar_imu.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
       --out "$work/blind_stereo_lidar_imu" --check 'ate_rmse_m<=0.5' --check 'counter:lidar.keyframes_made>=2' \

@@ -92,6 +92,15 @@ void write_outputs(const std::string& dir, const std::string& config_path, Syste
   for (const Diagnostics* d : system.scheduler().diagnostics()) {
     nlohmann::json m = {{"health", health_name(d->health())}, {"counters", d->counters()}};
     if (!d->health_reason().empty()) m["reason"] = d->health_reason();
+    nlohmann::json episodes = nlohmann::json::array();
+    for (const Episode& e : d->episodes())
+      episodes.push_back({{"kind", e.kind},
+                          {"first", format_stamp(e.first)},
+                          {"last", format_stamp(e.last)},
+                          {"updates", e.updates},
+                          {"detail", e.detail},
+                          {"open", e.open}});
+    if (!episodes.empty()) m["episodes"] = episodes;
     modules[d->owner()] = m;
   }
   summary["modules"] = modules;

@@ -45,6 +45,15 @@ class WarningLog {
   std::map<std::string, Entry> entries_;
 };
 
+// A stretch of degraded operation (a texture-poor street, a lidar corridor), in data time: stamps in ns.
+struct Episode {
+  std::string kind;
+  std::int64_t first = 0, last = 0;  // the first and the last degraded update
+  std::int64_t updates = 0;          // degraded updates in it
+  std::string detail;                // the opening update's
+  bool open = true;                  // still degraded at the last update
+};
+
 // One plugin's view: its counters and health, plus shared timing and warning sinks.
 class Diagnostics {
  public:
@@ -58,6 +67,14 @@ class Diagnostics {
   std::string health_reason() const;
   std::map<std::string, std::int64_t> counters() const;
   const std::string& owner() const { return owner_; }
+  // A condition that comes and goes, updated as often as the plugin checks it (per frame, per keyframe): the first
+  // degraded update opens an episode, with a warning and health Degraded; a healthy update kEpisodeGap or more after
+  // its last degraded one closes it, with a warning giving its span, and health Ok unless something else degraded
+  // it meanwhile. A detector that flickers inside a corridor makes one episode, not one per flicker, and one
+  // warning per episode, never one per update; summary.json lists the episodes.
+  void episode(const std::string& kind, std::int64_t stamp, bool degraded, const std::string& detail = "");
+  std::vector<Episode> episodes() const;
+  static constexpr std::int64_t kEpisodeGap = 5'000'000'000;  // ns of data time
 
  private:
   std::string owner_;
@@ -67,6 +84,7 @@ class Diagnostics {
   std::map<std::string, std::int64_t> counters_;
   Health health_ = Health::Ok;
   std::string reason_;
+  std::vector<Episode> episodes_;
 };
 
 // Records the lifetime of a scope into a Diagnostics timing.

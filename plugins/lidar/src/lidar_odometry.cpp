@@ -139,7 +139,7 @@ void LidarOdometry::attach(KeyframeId id, Timestamp stamp, const Scan& scan) {
   if (!map_.empty()) {
     ScopedTimer timer(ctx_.diagnostics(), "registration");
     const RegistrationResult reg = register_scan(f, map_, map_poses(), kf->pose(), o_.registration);
-    add_factors(id, reg, tx);
+    add_factors(id, stamp, reg, tx);
   }
   ctx_.submit(tx);
   remember_pose(stamp, kf->pose());
@@ -205,24 +205,24 @@ void LidarOdometry::track(const Scan& scan) {
   if (history_.size() == 2) s.velocity = history_.velocity();
   Transaction tx = ctx_.transaction();
   const KeyframeId id = tx.add_keyframe(s);
-  if (!map_.empty()) add_factors(id, reg, tx);
+  if (!map_.empty()) add_factors(id, scan.stamp, reg, tx);
   ctx_.submit(tx);
   add_to_map(id, scan.stamp, scan, f, deskewed);
   ctx_.diagnostics().count("keyframes");
   ctx_.diagnostics().count("keyframes_made");
 }
 
-void LidarOdometry::add_factors(KeyframeId id, const RegistrationResult& reg, Transaction& tx) {
+void LidarOdometry::add_factors(KeyframeId id, Timestamp stamp, const RegistrationResult& reg, Transaction& tx) {
   if (reg.correspondences.empty()) {
     ctx_.diagnostics().count("keyframes_without_factors");
     return ctx_.diagnostics().warn("no_matches", "a scan matched nothing in the local map; no lidar factors");
   }
-  if (reg.degenerate_directions > 0) {
-    ctx_.diagnostics().count("degenerate_scans");
-    ctx_.diagnostics().warn("degenerate", "lidar registration degenerate in " + std::to_string(reg.degenerate_directions) +
-                                              " direction(s) (smallest information " +
-                                              std::to_string(reg.eigenvalues(0)) + " per match); those directions are down-weighted");
-  }
+  // A corridor is one episode, however many keyframes it lasts: one warning when it starts, one with its span.
+  if (reg.degenerate_directions > 0) ctx_.diagnostics().count("degenerate_scans");
+  ctx_.diagnostics().episode("degenerate", stamp, reg.degenerate_directions > 0,
+                             "registration unconstrained in " + std::to_string(reg.degenerate_directions) +
+                                 " direction(s) (smallest information " + std::to_string(reg.eigenvalues(0)) +
+                                 " per match); those directions down-weighted");
   const std::vector<double> shares = degenerate_shares(reg, map_, map_poses(), o_.registration);
   std::vector<std::size_t> ground, surface;
   for (std::size_t i = 0; i < reg.correspondences.size(); ++i)

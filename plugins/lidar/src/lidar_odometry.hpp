@@ -58,7 +58,7 @@ class LidarOdometry {
   std::vector<Eigen::Isometry3d> map_poses() const;
   // Registers the scan of keyframe `id` (made by anyone) and adds its factors; then the scan joins the map.
   void attach(KeyframeId id, Timestamp stamp, const Scan& scan);
-  void add_factors(KeyframeId id, const RegistrationResult& reg, Transaction& tx);
+  void add_factors(KeyframeId id, Timestamp stamp, const RegistrationResult& reg, Transaction& tx);
   void answer_without_scan(KeyframeId id);
   void add_to_map(KeyframeId id, Timestamp stamp, const Scan& scan, const ScanFeatures& f, bool deskewed);
   void redeskew_map();

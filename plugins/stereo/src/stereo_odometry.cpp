@@ -3,6 +3,8 @@
 #include "lvio/diagnostics.hpp"
 #include "lvio/so3.hpp"
 
+#include <algorithm>
+
 namespace lvio::stereo {
 
 StereoOdometry::StereoOdometry(PluginContext& ctx, const StereoRig& rig, OdometryOptions o)
@@ -121,6 +123,28 @@ void StereoOdometry::on_frame(Timestamp stamp, const cv::Mat& left, const cv::Ma
   remember(stamp, T);
   ctx_.report_frame_pose(stamp, T);
   previous_ = std::move(pyramid);
+  if (!initialized_ || last_keyframe_stamp_ == stamp) report_texture(stamp);
+}
+
+// Checked at each keyframe, when the tracked points peak (between keyframes they decay by design), and while lost.
+// The scene gives too little texture when tracking is lost, when even a keyframe leaves fewer points than a keyframe
+// asks for, or under half as many as keyframes usually have (the median of the last kTypicalKeyframes): a pose
+// from half the points has √2 times the error, and on the simulator's texture-poor stretch keyframes keep above
+// keyframe_inliers for seconds at a third of their usual count.
+void StereoOdometry::report_texture(Timestamp stamp) {
+  const int n = initialized_ ? static_cast<int>(tracks_.size()) : 0;
+  int typical = 0;
+  if (!recent_tracked_.empty()) {
+    std::vector<int> sorted(recent_tracked_.begin(), recent_tracked_.end());
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
+    typical = sorted[sorted.size() / 2];
+  }
+  if (initialized_) recent_tracked_.push_back(n);
+  if (recent_tracked_.size() > kTypicalKeyframes) recent_tracked_.pop_front();
+  const bool poor = n < o_.keyframe_min_inliers || 2 * n < typical;
+  ctx_.diagnostics().episode("texture_poor", stamp, poor,
+                             std::to_string(n) + " tracked points (usually " + std::to_string(typical) +
+                                 "; a keyframe asks for " + std::to_string(o_.keyframe_min_inliers) + ")");
 }
 
 }  // namespace lvio::stereo

@@ -66,6 +66,7 @@ class StereoOdometry {
   std::optional<Eigen::Isometry3d> verify(const Eigen::Isometry3d& T_world_body_pred);
   void remember(Timestamp stamp, const Eigen::Isometry3d& T_world_body);
   void lose_tracking(Timestamp stamp, const char* why);
+  void report_texture(Timestamp stamp);  // the texture_poor episodes
 
   // keyframe.cpp: new keyframes and their factors.
   // A restart's pose may be corrected by relocalization: `T_world_body` is in-out.
@@ -113,6 +114,8 @@ class StereoOdometry {
   bool initialized_ = false;
   bool predictor_active_ = false;  // another plugin (the IMU) predicted this frame's pose
   int last_inliers_ = 0;
+  static constexpr std::size_t kTypicalKeyframes = 30;
+  std::deque<int> recent_tracked_;  // points tracked after each of the last kTypicalKeyframes keyframes
 };
 
 }  // namespace lvio::stereo
