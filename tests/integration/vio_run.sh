@@ -158,7 +158,7 @@ case "$case" in
     sim blind --frames 300 --drop camera:10:13
     "${score[@]}" --config "$src/configs/sim_stereo_lidar_imu.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
       --out "$work/blind_stereo_lidar_imu" --check 'ate_rmse_m<=0.5' --check 'counter:lidar.keyframes_made>=2' \
-      --check 'frames>=290'
+      --check 'frames==300'
     ;;
   lidar_kitti_raw_0013)
     # Real KITTI raw drive_0013 (about 68 m, OXTS RTK ground truth). The lidar-driven runs write a pose per scan,
