@@ -72,12 +72,13 @@ case "$case" in
     ;;
   sim_texture_poor)
     # Flat grey facades, ground and vegetation along 10-18 s (issue 11): tracking thins out to a third of its usual
-    # points for seconds, and ATE doubles (0.54 m against 0.21 m clean, docs/benchmarks.md). That must not be
-    # silent: the stereo plugin reports a texture_poor episode with its span (summary.json modules.stereo.episodes).
+    # points for seconds from 7 s (they come into view early), and over 300 frames ATE more than doubles (0.54 m
+    # against 0.21 m clean, docs/benchmarks.md). That must not be silent: the stereo plugin reports a texture_poor
+    # episode with its span (summary.json modules.stereo.episodes). 140 frames reach it (7.3-10.7 s).
     need "$data/kitti_odometry/poses/00.txt"
-    sim texture_poor --frames 300 --texture-poor 10:18
+    sim texture_poor --frames 140 --texture-poor 10:18
     "${score[@]}" --config "$src/configs/sim_stereo_imu.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
-      --out "$work/texture_poor_run" --check 'frames==300' --check 'episodes:stereo.texture_poor>=1'
+      --out "$work/texture_poor_run" --check 'frames==140' --check 'episodes:stereo.texture_poor>=1'
     ;;
   kitti_raw_0013)
     # Real KITTI raw, 60 synced frames (about 68 m, OXTS RTK ground truth); the synced OXTS IMU runs at 10 Hz.
