@@ -121,8 +121,8 @@ void Diagnostics::episode(const std::string& kind, std::int64_t stamp, bool degr
       if (!current || stamp - current->last < kEpisodeGap) return;
       current->open = false;
       message = kind + " from t=" + seconds(current->first) + " to " + seconds(current->last) + " s (" +
-                std::to_string(current->updates) + " updates" + (current->detail.empty() ? "" : "; " + current->detail) +
-                ")";
+                std::to_string(current->updates) + " updates" +
+                (current->detail.empty() ? "" : "; " + current->detail) + ")";
       if (reason_.rfind(kind + " since", 0) == 0) {
         health_ = Health::Ok;
         reason_.clear();

@@ -97,7 +97,8 @@ std::vector<StampedPose> TrajectoryRecorder::trajectory() const {
       const double alpha = static_cast<double>(out[k].stamp - start) / span;
       Eigen::Isometry3d& T = out[k].pose;
       T.translation() += alpha * dp;
-      T.linear() = (Eigen::Quaterniond::Identity().slerp(alpha, dq) * Eigen::Quaterniond(T.linear())).toRotationMatrix();
+      const Eigen::Quaterniond q = Eigen::Quaterniond::Identity().slerp(alpha, dq) * Eigen::Quaterniond(T.linear());
+      T.linear() = q.toRotationMatrix();
     }
   }
   return out;
