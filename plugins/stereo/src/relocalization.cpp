@@ -7,32 +7,26 @@
 
 namespace lvio::stereo {
 
-std::optional<PnpResult> StereoOdometry::pnp(const Features& f, const MapMatches& matches,
-                                             const Eigen::Isometry3d& T_world_body) {
-  std::vector<Eigen::Vector3d> world;
-  std::vector<Eigen::Vector2d> pixels;
-  for (const auto& [k, id] : matches) {
-    world.push_back(map_.find(id)->world);
-    const cv::Point2f& px = f.keypoints[k].pt;
-    pixels.push_back(rig_.left.ideal_pixel(rig_.left.unproject({px.x, px.y})));
-  }
-  auto r = pnp_.solve(world, pixels, rig_.left.k(), T_world_body * rig_.T_body_left);
-  if (!r || r->inliers <= o_.min_tracked) return std::nullopt;
-  return r;
-}
-
 std::optional<StereoOdometry::Relocalized> StereoOdometry::relocalize(const Features& f,
                                                                        const Eigen::Isometry3d& T_world_body_pred) {
   ScopedTimer t(ctx_.diagnostics(), "relocalize");
+  // PnP on keypoint-to-landmark matches, accepted with more inliers than tracking needs.
+  const auto solve = [&](const MapMatches& matches, const Eigen::Isometry3d& T_guess) -> std::optional<PnpResult> {
+    std::vector<Track> seen;
+    for (const auto& [k, id] : matches) seen.push_back({id, f.keypoints[k].pt});
+    auto r = pnp(seen, T_guess);
+    if (!r || r->inliers <= o_.min_tracked) return std::nullopt;
+    return r;
+  };
   const MapMatches wide = refind(f, T_world_body_pred, o_.relocalize_radius);
-  const auto coarse = pnp(f, wide, T_world_body_pred);
+  const auto coarse = solve(wide, T_world_body_pred);
   if (!coarse) {
     ctx_.diagnostics().count("relocalization_failures");
     return std::nullopt;
   }
   const Eigen::Isometry3d T_coarse = coarse->T_world_cam * rig_.T_body_left.inverse();
   const MapMatches narrow = refind(f, T_coarse, o_.refind_radius);
-  const auto fine = pnp(f, narrow, T_coarse);
+  const auto fine = solve(narrow, T_coarse);
   const MapMatches& used = fine ? narrow : wide;
   const PnpResult& best = fine ? *fine : *coarse;
   Relocalized out{best.T_world_cam * rig_.T_body_left.inverse(), {}};

@@ -9,14 +9,8 @@ namespace lvio::stereo {
 StereoMatcher::StereoMatcher(const StereoRig& rig, const KltTracker& klt, StereoOptions o)
     : rig_(rig), klt_(klt), o_(o), refiner_(o.refine) {
   essential_ = skew(rig_.T_left_right.translation()) * rig_.T_left_right.rotation();
-  // Rectified: undistorted images, the right camera beside the left along x, the same rows in both.
-  const Eigen::Vector3d t = rig_.T_left_right.translation();
-  const PinholeK &kl = rig_.left.k(), &kr = rig_.right.k();
-  const bool rectified = !rig_.left.distorted() && !rig_.right.distorted() &&
-                         Eigen::AngleAxisd(rig_.T_left_right.rotation()).angle() < 1e-6 &&
-                         std::abs(t.y()) + std::abs(t.z()) < 1e-3 * std::abs(t.x()) && std::abs(kl.fy - kr.fy) < 1e-6 &&
-                         std::abs(kl.cy - kr.cy) < 1e-6;
-  refine_ = rectified && o_.disparity == StereoOptions::Disparity::Zncc;
+  // The calibration says whether the pair is rectified (undistorted, same rows): only then is the row search valid.
+  refine_ = rig_.rectified && o_.disparity == StereoOptions::Disparity::Zncc;
 }
 
 std::optional<double> StereoMatcher::triangulate(const Eigen::Vector2d& left_n, const Eigen::Vector2d& right_n) const {

@@ -50,16 +50,21 @@ void StereoOdometry::track(const Pyramid& pyramid, const Eigen::Isometry3d& T_wo
   ctx_.diagnostics().count("tracked_points", static_cast<std::int64_t>(tracks_.size()));
 }
 
-std::optional<Eigen::Isometry3d> StereoOdometry::verify(const Eigen::Isometry3d& T_world_body_pred) {
-  ScopedTimer t(ctx_.diagnostics(), "pnp");
+std::optional<PnpResult> StereoOdometry::pnp(const std::vector<Track>& seen,
+                                             const Eigen::Isometry3d& T_world_body_pred) {
   std::vector<Eigen::Vector3d> world;
   std::vector<Eigen::Vector2d> pixels;
-  for (const Track& tr : tracks_) {
+  for (const Track& tr : seen) {
     world.push_back(map_.find(tr.landmark)->world);
     pixels.push_back(rig_.left.ideal_pixel(rig_.left.unproject({tr.pixel.x, tr.pixel.y})));
   }
+  return pnp_.solve(world, pixels, rig_.left.k(), T_world_body_pred * rig_.T_body_left);
+}
+
+std::optional<Eigen::Isometry3d> StereoOdometry::verify(const Eigen::Isometry3d& T_world_body_pred) {
+  ScopedTimer t(ctx_.diagnostics(), "pnp");
   last_inliers_ = 0;
-  const auto r = pnp_.solve(world, pixels, rig_.left.k(), T_world_body_pred * rig_.T_body_left);
+  const auto r = pnp(tracks_, T_world_body_pred);
   if (!r) return std::nullopt;
   std::vector<Track> kept;
   for (std::size_t i = 0; i < tracks_.size(); ++i)

@@ -63,6 +63,8 @@ class StereoOdometry {
   // stereo_odometry.cpp: the per-frame path.
   Eigen::Isometry3d predict(Timestamp stamp, bool* from_predictor) const;
   void track(const Pyramid& pyramid, const Eigen::Isometry3d& T_world_body_pred);
+  // PnP RANSAC of landmarks seen at pixels, from the predicted pose (verify: the tracks; relocalize: matches).
+  std::optional<PnpResult> pnp(const std::vector<Track>& seen, const Eigen::Isometry3d& T_world_body_pred);
   std::optional<Eigen::Isometry3d> verify(const Eigen::Isometry3d& T_world_body_pred);
   void remember(Timestamp stamp, const Eigen::Isometry3d& T_world_body);
   void lose_tracking(Timestamp stamp, const char* why);
@@ -84,7 +86,7 @@ class StereoOdometry {
     MapMatches matches;
   };
   std::optional<Relocalized> relocalize(const Features& f, const Eigen::Isometry3d& T_world_body_pred);
-  std::optional<PnpResult> pnp(const Features& f, const MapMatches& matches, const Eigen::Isometry3d& T_world_body);
+
   void observe(Landmark& l, KeyframeId kf, const cv::Point2f& pixel, const std::optional<StereoMatch>& stereo,
                Transaction& tx);
   void add_landmark(KeyframeId kf, const Eigen::Isometry3d& T_world_body, const NewPoint& p, Transaction& tx);
