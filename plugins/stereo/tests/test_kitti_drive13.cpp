@@ -65,6 +65,16 @@ std::optional<double> consistent_depth(const cv::Mat& zbuf, const cv::Point2f& p
   return median(z);
 }
 
+// The left image's ORB features and the matcher's right match of each.
+std::pair<std::vector<cv::Point2f>, std::vector<std::optional<StereoMatch>>> match_features(
+    const StereoImages& pair, const FeatureExtractor& extractor, const KltTracker& klt, const StereoMatcher& matcher) {
+  const cv::Mat left = wrap(pair.left), right = wrap(pair.right);
+  std::vector<cv::Point2f> px;
+  for (const auto& k : extractor.extract(left).keypoints) px.push_back(k.pt);
+  auto matches = matcher.match(klt.pyramid(left), klt.pyramid(right), px);
+  return {std::move(px), std::move(matches)};
+}
+
 TEST(KittiDrive13, StereoDepthAgreesWithTheVelodyne) {
   LVIO_REQUIRE_DATA(kDrive);
   Drive d;
@@ -86,12 +96,7 @@ TEST(KittiDrive13, StereoDepthAgreesWithTheVelodyne) {
     }
     if (m->channel != "stereo" || !cloud || frames++ % 5) continue;
     const cv::Mat zbuf = scan_depth(*cloud, rig, T_cam_velo);
-    const auto& pair = std::get<StereoImages>(m->payload);
-    const cv::Mat left = wrap(pair.left), right = wrap(pair.right);
-    const Features f = extractor.extract(left);
-    std::vector<cv::Point2f> px;
-    for (const auto& k : f.keypoints) px.push_back(k.pt);
-    const auto matches = matcher.match(klt.pyramid(left), klt.pyramid(right), px);
+    const auto [px, matches] = match_features(std::get<StereoImages>(m->payload), extractor, klt, matcher);
     for (std::size_t i = 0; i < matches.size(); ++i) {
       if (!matches[i] || matches[i]->depth > 30) continue;
       if (const auto z = consistent_depth(zbuf, px[i])) ratios.push_back(matches[i]->depth / *z);
@@ -143,12 +148,7 @@ DisparityErrors disparity_errors(StereoOptions::Disparity mode) {
     const double speed = (after->pose.translation() - before->pose.translation()).norm() /
                          to_seconds(after->stamp - before->stamp);
     const cv::Mat zbuf = scan_depth(*cloud, rig, T_cam_velo, speed);
-    const auto& pair = std::get<StereoImages>(m->payload);
-    const cv::Mat left = wrap(pair.left), right = wrap(pair.right);
-    const Features f = extractor.extract(left);
-    std::vector<cv::Point2f> px;
-    for (const auto& k : f.keypoints) px.push_back(k.pt);
-    const auto matches = matcher.match(klt.pyramid(left), klt.pyramid(right), px);
+    const auto [px, matches] = match_features(std::get<StereoImages>(m->payload), extractor, klt, matcher);
     for (std::size_t i = 0; i < matches.size(); ++i) {
       if (!matches[i]) continue;
       const auto z = consistent_depth(zbuf, px[i]);
