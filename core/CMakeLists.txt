@@ -17,6 +17,7 @@ add_library(lvio_core SHARED
   src/pose_history.cpp
   src/pose_graph.cpp
   src/robust_loss.cpp
+  src/batched_cost.cpp
   src/scheduler.cpp
   src/solve_trigger.cpp
   src/stream_merger.cpp

@@ -20,6 +20,7 @@ file(WRITE ${LVIO_TEST_PLUGIN_DIR}/liblvio_corrupt.so "this is not an ELF file\n
 add_executable(lvio_core_tests
   test_config.cpp
   test_factor_graph.cpp
+  test_batched_cost.cpp
   test_plugin_loader.cpp
   test_scheduler.cpp
   test_transactions.cpp

@@ -1,6 +1,7 @@
 // The local solve: choose the window and its factors, copy what they touch, solve unlocked, write back.
 #include <chrono>
 
+#include "batched_cost.hpp"
 #include "factor_graph_impl.hpp"
 
 namespace lvio {
@@ -161,12 +162,45 @@ SolveReport FactorGraph::solve_local() {
     if (b.constant) problem.SetParameterBlockConstant(b.data);
   }
   const auto losses = family_losses(families);
-  std::vector<ceres::ResidualBlockId> ids;
+  std::vector<double*> params;          // every residual's parameter blocks, flat
+  std::vector<std::size_t> params_at;   // residual i's start at params_at[i]
+  params_at.reserve(residuals.size());
   for (const Residual& res : residuals) {
-    std::vector<double*> params;
+    params_at.push_back(params.size());
     for (const VariableRef& r : res.refs)
       params.push_back(data_of[std::lower_bound(touched.begin(), touched.end(), r) - touched.begin()]);
-    ids.push_back(problem.AddResidualBlock(res.cost.get(), losses.at(res.family).get(), params));
+  }
+  // Factors of one family on the same blocks (a keyframe pair's lidar points, a landmark's two cameras in one
+  // keyframe) enter as one residual block, in the order of their first member (batched_cost.hpp).
+  auto same_blocks_less = [&](std::size_t a, std::size_t b) {
+    return std::tie(residuals[a].family, residuals[a].refs) < std::tie(residuals[b].family, residuals[b].refs);
+  };
+  std::map<std::size_t, std::size_t, decltype(same_blocks_less)> group_of(same_blocks_less);
+  std::vector<std::vector<std::size_t>> groups;
+  for (std::size_t i = 0; i < residuals.size(); ++i) {
+    auto [it, fresh] = group_of.emplace(i, groups.size());
+    if (fresh) groups.emplace_back();
+    groups[it->second].push_back(i);
+  }
+  std::vector<std::unique_ptr<BatchedCost>> batches;
+  std::vector<ceres::ResidualBlockId> group_block;
+  std::vector<std::size_t> group_index(residuals.size());
+  for (const std::vector<std::size_t>& group : groups) {
+    const Residual& first = residuals[group.front()];
+    const ceres::LossFunction* loss = losses.at(first.family).get();
+    std::vector<double*> blocks_of_group(params.begin() + params_at[group.front()],
+                                         params.begin() + params_at[group.front()] + first.refs.size());
+    ceres::ResidualBlockId id;
+    if (group.size() == 1) {
+      id = problem.AddResidualBlock(first.cost.get(), const_cast<ceres::LossFunction*>(loss), blocks_of_group);
+    } else {
+      std::vector<const ceres::CostFunction*> members;
+      for (std::size_t i : group) members.push_back(residuals[i].cost.get());
+      batches.push_back(std::make_unique<BatchedCost>(std::move(members), loss));
+      id = problem.AddResidualBlock(batches.back().get(), nullptr, blocks_of_group);
+    }
+    for (std::size_t i : group) group_index[i] = group_block.size();
+    group_block.push_back(id);
   }
 
   ceres::Solver::Summary summary;
@@ -185,13 +219,20 @@ SolveReport FactorGraph::solve_local() {
   // 3. Per-factor costs and per-family residual statistics at the solution.
   auto snapshot = std::make_shared<GraphSnapshot>();
   {
-    std::vector<std::pair<std::string, ceres::ResidualBlockId>> by_family;
-    by_family.reserve(ids.size());
-    for (std::size_t i = 0; i < ids.size(); ++i) by_family.emplace_back(residuals[i].family, ids[i]);
-    std::vector<double> costs;
-    report.families = family_stats(problem, by_family, losses, &costs);
-    snapshot->costs.reserve(ids.size());
-    for (std::size_t i = 0; i < ids.size(); ++i) snapshot->costs.emplace_back(residuals[i].id, costs[i]);
+    std::vector<std::pair<const std::string*, double>> costs;
+    costs.reserve(residuals.size());
+    std::vector<double> r;
+    for (std::size_t i = 0; i < residuals.size(); ++i) {
+      const ceres::CostFunction& f = *residuals[i].cost;
+      r.assign(static_cast<std::size_t>(f.num_residuals()), 0.0);
+      double cost = 0;
+      if (f.Evaluate(params.data() + params_at[i], r.data(), nullptr))
+        for (double x : r) cost += 0.5 * x * x;
+      costs.emplace_back(&residuals[i].family, cost);
+    }
+    report.families = family_stats(costs, losses);
+    snapshot->costs.reserve(costs.size());
+    for (std::size_t i = 0; i < costs.size(); ++i) snapshot->costs.emplace_back(residuals[i].id, costs[i].second);
     std::sort(snapshot->costs.begin(), snapshot->costs.end());
   }
   std::optional<Eigen::Matrix<double, 6, 6>> leaving_information;
@@ -200,6 +241,7 @@ SolveReport FactorGraph::solve_local() {
     // out of its information, or the pose graph, which has its own absolute factors, would count them twice.
     const KeyframeId leaving = *free.begin();
     std::vector<ceres::ResidualBlockId> relative;
+    std::vector<bool> taken(group_block.size(), false);  // a batch holds several of them
     for (std::size_t i = 0; i < residuals.size(); ++i) {
       std::set<KeyframeId> keyframes;
       bool position = false;
@@ -209,7 +251,8 @@ SolveReport FactorGraph::solve_local() {
           position = position || r.block == StateBlock::Position;
         }
       if (!keyframes.count(leaving) || (keyframes.size() == 1 && position)) continue;
-      relative.push_back(ids[i]);
+      if (!taken[group_index[i]]) relative.push_back(group_block[group_index[i]]);
+      taken[group_index[i]] = true;
     }
     leaving_information = relative_information(problem, relative, blocks, leaving, *leaving_predecessor);
   }

@@ -22,24 +22,19 @@ std::unique_ptr<ceres::LossFunction> family_loss(const FamilyOptions& o) {
   return std::make_unique<ceres::ScaledLoss>(base, o.weight, ceres::TAKE_OWNERSHIP);
 }
 
-std::map<std::string, FamilyStats> family_stats(const ceres::Problem& problem,
-                                                const std::vector<std::pair<std::string, ceres::ResidualBlockId>>& blocks,
-                                                const FamilyLosses& losses, std::vector<double>* costs) {
+std::map<std::string, FamilyStats> family_stats(const std::vector<std::pair<const std::string*, double>>& costs,
+                                                const FamilyLosses& losses) {
   std::map<std::string, FamilyStats> stats;
-  if (costs) costs->clear();
   double total_weighted = 0;
-  for (const auto& [family, id] : blocks) {
-    double cost = 0;
-    problem.EvaluateResidualBlock(id, false, &cost, nullptr, nullptr);
-    // What Ceres' apply_loss evaluation gives, ½ρ(s) at s = ‖f‖² = 2·cost, without evaluating the block again.
+  for (const auto& [family, cost] : costs) {
+    // What Ceres' apply_loss evaluation gives, ½ρ(s) at s = ‖f‖² = 2·cost, without evaluating the factor again.
     double weighted = cost;
-    if (const ceres::LossFunction* loss = losses.at(family).get()) {
+    if (const ceres::LossFunction* loss = losses.at(*family).get()) {
       double rho[3];
       loss->Evaluate(2.0 * cost, rho);
       weighted = 0.5 * rho[0];
     }
-    if (costs) costs->push_back(cost);
-    FamilyStats& s = stats[family];
+    FamilyStats& s = stats[*family];
     s.count += 1;
     s.mean_cost += cost;
     s.max_cost = std::max(s.max_cost, cost);
@@ -53,6 +48,18 @@ std::map<std::string, FamilyStats> family_stats(const ceres::Problem& problem,
   return stats;
 }
 
+std::map<std::string, FamilyStats> family_stats(const ceres::Problem& problem,
+                                                const std::vector<std::pair<std::string, ceres::ResidualBlockId>>& blocks,
+                                                const FamilyLosses& losses) {
+  std::vector<std::pair<const std::string*, double>> costs;
+  costs.reserve(blocks.size());
+  for (const auto& [family, id] : blocks) {
+    double cost = 0;
+    problem.EvaluateResidualBlock(id, false, &cost, nullptr, nullptr);
+    costs.emplace_back(&family, cost);
+  }
+  return family_stats(costs, losses);
+}
 
 std::map<std::string, std::unique_ptr<ceres::LossFunction>> family_losses(
     const std::map<std::string, FamilyOptions>& families) {

@@ -36,12 +36,14 @@ std::map<std::string, std::unique_ptr<ceres::LossFunction>> family_losses(
 ceres::Problem::Options borrowing_problem_options();
 ceres::Solver::Options solver_options(int max_iterations, double function_tolerance, int num_threads);
 
-// FamilyStats of each family at the problem's current values, from its residual blocks (family, block) and the
-// losses they were added with. Each block is evaluated once; its cost ½‖f‖² goes to `costs` when given, in
-// block order.
+// FamilyStats of each family from its factors' costs ½‖f‖² at the solution, (family, cost), and the losses they
+// were solved with.
 using FamilyLosses = std::map<std::string, std::unique_ptr<ceres::LossFunction>>;
+std::map<std::string, FamilyStats> family_stats(const std::vector<std::pair<const std::string*, double>>& costs,
+                                                const FamilyLosses& losses);
+// The same from a problem's residual blocks (family, block), each evaluated once.
 std::map<std::string, FamilyStats> family_stats(const ceres::Problem& problem,
                                                 const std::vector<std::pair<std::string, ceres::ResidualBlockId>>& blocks,
-                                                const FamilyLosses& losses, std::vector<double>* costs = nullptr);
+                                                const FamilyLosses& losses);
 
 }  // namespace lvio
