@@ -80,6 +80,12 @@ std::vector<StereoOdometry::NewPoint> StereoOdometry::new_points(const Features&
 
 void StereoOdometry::observe(Landmark& l, KeyframeId kf, const cv::Point2f& pixel,
                              const std::optional<StereoMatch>& stereo, Transaction& tx) {
+  if (l.variable == 0) {
+    l.variable = tx.add_variable("stereo.inverse_depth", {l.inverse_depth});
+    auto cost = std::make_shared<HostStereoFactor>(l.bearing, l.host_right, rig_.right.k(),
+                                                   rig_.T_left_right.inverse(), o_.sigma_px);
+    l.observations.push_back({l.host, tx.add_factor("visual", cost, {VariableRef::variable(l.variable)}), true});
+  }
   const std::vector<VariableRef> refs = {
       VariableRef::keyframe(l.host, StateBlock::Rotation), VariableRef::keyframe(l.host, StateBlock::Position),
       VariableRef::keyframe(kf, StateBlock::Rotation), VariableRef::keyframe(kf, StateBlock::Position),
@@ -97,20 +103,16 @@ void StereoOdometry::observe(Landmark& l, KeyframeId kf, const cv::Point2f& pixe
   l.last_pixel = pixel;
 }
 
-void StereoOdometry::add_landmark(KeyframeId kf, const Eigen::Isometry3d& T_world_body, const NewPoint& p,
-                                  Transaction& tx) {
+void StereoOdometry::add_landmark(KeyframeId kf, const Eigen::Isometry3d& T_world_body, const NewPoint& p) {
   Landmark l;
   l.host = kf;
   l.bearing = Eigen::Vector3d(p.match.left_normalized.x(), p.match.left_normalized.y(), 1.0);
   l.inverse_depth = 1.0 / p.match.depth;
+  l.host_right = p.match.right_pixel;
   l.world = LandmarkMap::world_point(l, T_world_body, rig_.T_body_left);
   l.descriptor = p.descriptor;
   l.last_keyframe = kf;
   l.last_pixel = p.pixel;
-  l.variable = tx.add_variable("stereo.inverse_depth", {l.inverse_depth});
-  auto cost = std::make_shared<HostStereoFactor>(l.bearing, p.match.right_pixel, rig_.right.k(),
-                                                 rig_.T_left_right.inverse(), o_.sigma_px);
-  l.observations.push_back({kf, tx.add_factor("visual", cost, {VariableRef::variable(l.variable)}), true});
   tracks_.push_back({map_.add(std::move(l)), p.pixel});
 }
 
@@ -189,7 +191,7 @@ bool StereoOdometry::make_keyframe(Timestamp stamp, Eigen::Isometry3d& T_world_b
     observe(*l, kf, f.keypoints[k].pt, std::nullopt, tx);
     tracks_.push_back({id, f.keypoints[k].pt});
   }
-  for (const NewPoint& p : fresh) add_landmark(kf, T_world_body, p, tx);
+  for (const NewPoint& p : fresh) add_landmark(kf, T_world_body, p);
   ctx_.diagnostics().count("landmarks_created", static_cast<std::int64_t>(fresh.size()));
   ctx_.diagnostics().count("keyframes");
   prune(tx);

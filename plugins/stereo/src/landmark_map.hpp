@@ -22,7 +22,10 @@ struct Observation {
 };
 
 struct Landmark {
-  VariableId variable = 0;
+  // A landmark enters the graph with its first observation from a keyframe other than its host: seen by its host
+  // alone it constrains no pose, and a window holds thousands of such landmarks.
+  VariableId variable = 0;                             // 0: not in the graph yet
+  Eigen::Vector2d host_right = Eigen::Vector2d::Zero();  // its ideal right pixel in the host, for the host's factor
   KeyframeId host = 0;
   Eigen::Vector3d bearing = Eigen::Vector3d::UnitZ();  // (x, y, 1) in the host's left camera, undistorted
   double inverse_depth = 0;                            // 1/m, mirrors the graph variable

@@ -89,7 +89,7 @@ class StereoOdometry {
 
   void observe(Landmark& l, KeyframeId kf, const cv::Point2f& pixel, const std::optional<StereoMatch>& stereo,
                Transaction& tx);
-  void add_landmark(KeyframeId kf, const Eigen::Isometry3d& T_world_body, const NewPoint& p, Transaction& tx);
+  void add_landmark(KeyframeId kf, const Eigen::Isometry3d& T_world_body, const NewPoint& p);
   KeyframeState initial_state(Timestamp stamp, const Eigen::Isometry3d& T_world_body) const;
 
   // window.cpp: keeping the graph bounded and the map in step with it.

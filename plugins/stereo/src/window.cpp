@@ -8,7 +8,7 @@ namespace lvio::stereo {
 
 void StereoOdometry::remove_landmark(LandmarkId id, Transaction& tx) {
   // Removing the variable drops its factors too (the graph indexes factors by what they touch).
-  if (const Landmark* l = map_.find(id)) tx.remove_variable(l->variable);
+  if (const Landmark* l = map_.find(id); l && l->variable != 0) tx.remove_variable(l->variable);
   map_.erase(id);
   ctx_.diagnostics().count("landmarks_removed");
 }
@@ -40,15 +40,17 @@ void StereoOdometry::refresh_from(const GraphSnapshot& solved, Transaction& tx) 
   std::vector<LandmarkId> gone;
   const double min_inverse_depth = 1.0 / (2 * stereo_.max_depth());
   for (auto& [id, l] : map_.all()) {
-    const std::vector<double>* value = solved.variable(l.variable);
     const KeyframeState* host = solved.keyframe(l.host);
-    if (!value || !host) continue;  // not in this solve: unchanged
-    // A landmark the solver pushed behind the camera or to infinity has lost its depth information.
-    if ((*value)[0] < min_inverse_depth) {
-      gone.push_back(id);
-      continue;
+    if (!host) continue;  // not in this solve: unchanged
+    // Seen by its host alone, a landmark is not in the graph; it moves with its host.
+    if (const std::vector<double>* value = l.variable != 0 ? solved.variable(l.variable) : nullptr) {
+      // A landmark the solver pushed behind the camera or to infinity has lost its depth information.
+      if ((*value)[0] < min_inverse_depth) {
+        gone.push_back(id);
+        continue;
+      }
+      l.inverse_depth = (*value)[0];
     }
-    l.inverse_depth = (*value)[0];
     l.world = LandmarkMap::world_point(l, host->pose(), rig_.T_body_left);
   }
   for (LandmarkId id : gone) remove_landmark(id, tx);
