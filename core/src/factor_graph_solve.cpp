@@ -112,11 +112,11 @@ SolveReport FactorGraph::solve_local() {
     // Factors enter the problem in id order, whichever index found them.
     sort_unique(extra, by_id, same_id);
     residuals.reserve(chosen.size() + extra.size());
-    for (const std::vector<Chosen>* list : {&chosen, &extra})
-      for (const auto& [id, f] : *list) {
-        residuals.push_back({id, f->family, f->cost, f->refs});
-        note(f->refs);
-      }
+    for (const auto& [id, f] : chosen) residuals.push_back({id, f->family, f->cost, f->refs});
+    for (const auto& [id, f] : extra) {
+      residuals.push_back({id, f->family, f->cost, f->refs});
+      note(f->refs);  // the chosen factors' blocks are noted already
+    }
     collect_touched();
     for (const VariableRef& r : touched) {
       Block b;
