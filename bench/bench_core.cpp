@@ -1,5 +1,6 @@
 // Core costs that every run pays: the sliding-window solve, and dispatching a measurement through the scheduler.
 #include <benchmark/benchmark.h>
+#include <ceres/autodiff_cost_function.h>
 
 #include <deque>
 

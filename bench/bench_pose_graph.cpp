@@ -3,6 +3,7 @@
 // solves from there. The autodiff variant runs the same residual through ceres::AutoDiffCostFunction, to show
 // what the analytic Jacobians buy.
 #include <benchmark/benchmark.h>
+#include <ceres/autodiff_cost_function.h>
 
 #include <random>
 

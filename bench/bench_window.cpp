@@ -3,6 +3,7 @@
 // lidar-like point factors to its two predecessors, is grown to a given length; the benchmark then times one
 // keyframe's step (add the keyframe and its factors, solve the window).
 #include <benchmark/benchmark.h>
+#include <ceres/autodiff_cost_function.h>
 
 #include <Eigen/Geometry>
 

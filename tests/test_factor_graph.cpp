@@ -1,4 +1,7 @@
+#include <ceres/autodiff_cost_function.h>
 #include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
 
 #include "lvio/factor_graph.hpp"
 #include "lvio/relative_pose_factor.hpp"

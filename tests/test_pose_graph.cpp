@@ -1,5 +1,6 @@
 // The keyframe pose graph on trajectories the tests make up: loops against drift, robust loops against wrong
 // ones, gauge and family weights, plugin factors and variables, bad input, concurrent use.
+#include <ceres/autodiff_cost_function.h>
 #include <gtest/gtest.h>
 
 #include <random>

@@ -1,6 +1,9 @@
 #pragma once
 // The factor graph's internals, shared by its public methods (factor_graph.cpp) and its solve
 // (factor_graph_solve.cpp). Everything here is guarded by `mutex` unless it says otherwise.
+#include <ceres/covariance.h>
+#include <ceres/problem.h>
+
 #include <algorithm>
 #include <map>
 #include <memory>

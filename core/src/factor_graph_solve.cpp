@@ -1,4 +1,8 @@
 // The local solve: choose the window and its factors, copy what they touch, solve unlocked, write back.
+#include <ceres/covariance.h>
+#include <ceres/problem.h>
+#include <ceres/solver.h>
+
 #include <chrono>
 
 #include "batched_cost.hpp"

@@ -1,5 +1,6 @@
 #include "lvio/marginalization.hpp"
 
+#include <ceres/types.h>
 #include <cxxabi.h>
 
 #include <Eigen/Eigenvalues>

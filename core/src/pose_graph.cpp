@@ -1,5 +1,8 @@
 #include "lvio/pose_graph.hpp"
 
+#include <ceres/problem.h>
+#include <ceres/solver.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>

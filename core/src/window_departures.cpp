@@ -1,5 +1,8 @@
 // What the local window leaves behind as it slides: the factors no local solve can reach again are freed, and each
 // keyframe that left becomes a relative-pose constraint for the keyframe pose graph.
+#include <ceres/crs_matrix.h>
+#include <ceres/problem.h>
+
 #include <Eigen/Eigenvalues>
 
 #include "factor_graph_impl.hpp"

@@ -1,5 +1,7 @@
 // position_prior: ties keyframes to absolute position fixes. This is the plugin docs/writing-a-plugin.md walks
 // through, and the one the out-of-tree test builds against an installed core.
+#include <ceres/autodiff_cost_function.h>
+
 #include <cmath>
 #include <deque>
 

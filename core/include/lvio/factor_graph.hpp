@@ -4,7 +4,8 @@
 // submit theirs through PluginContext::submit and see the graph read-only; the single-item methods below are
 // one-item transactions, for the host and tests. The scheduler's optimizer thread calls solve_local(). Every
 // method is thread-safe.
-#include <ceres/ceres.h>
+#include <ceres/cost_function.h>
+#include <ceres/manifold.h>
 
 #include <Eigen/Core>
 #include <algorithm>

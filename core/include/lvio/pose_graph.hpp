@@ -5,7 +5,8 @@
 // solved alone: reprojection and lidar point factors never enter it, so a solve over thousands of keyframes
 // stays cheap. Factors hold their whitened residual only; each family's weight and robust kernel are attached
 // at solve time. Every method is thread-safe.
-#include <ceres/ceres.h>
+#include <ceres/cost_function.h>
+#include <ceres/manifold.h>
 
 #include <Eigen/Geometry>
 #include <map>
