@@ -1,12 +1,35 @@
 // Keyframe creation: new ORB features, their left-right triangulation, re-finding lost landmarks by descriptor,
 // and the visual factors that tie this keyframe to the landmarks it sees.
 #include <opencv2/imgproc.hpp>
+#include <cmath>
 #include <unordered_set>
 
 #include "feature_grid.hpp"
 #include "stereo_odometry.hpp"
 
 namespace lvio::stereo {
+namespace {
+
+// The inverse depth at which the host's stereo factor is smallest, by Gauss-Newton from the triangulated one. The
+// triangulation minimizes a distance between rays, not the factor's pixel error; before the landmark's first
+// solve its world point is what the tracker localizes against, and it should be the depth that solve would give.
+double best_fit_inverse_depth(const HostStereoFactor& factor, double rho) {
+  for (int i = 0; i < 5; ++i) {
+    double r[2], j[2];
+    double* jacobians[] = {j};
+    const double* parameters[] = {&rho};
+    if (!factor.Evaluate(parameters, r, jacobians)) break;
+    const double jj = j[0] * j[0] + j[1] * j[1];
+    if (!(jj > 0)) break;
+    const double step = (j[0] * r[0] + j[1] * r[1]) / jj;
+    if (!(rho - step > 0)) break;
+    rho -= step;
+    if (std::abs(step) <= 1e-12 * rho) break;
+  }
+  return rho;
+}
+
+}  // namespace
 
 KeyframeState StereoOdometry::initial_state(Timestamp stamp, const Eigen::Isometry3d& T_world_body) const {
   KeyframeState s;
@@ -82,9 +105,7 @@ void StereoOdometry::observe(Landmark& l, KeyframeId kf, const cv::Point2f& pixe
                              const std::optional<StereoMatch>& stereo, Transaction& tx) {
   if (l.variable == 0) {
     l.variable = tx.add_variable("stereo.inverse_depth", {l.inverse_depth});
-    auto cost = std::make_shared<HostStereoFactor>(l.bearing, l.host_right, rig_.right.k(),
-                                                   rig_.T_left_right.inverse(), o_.sigma_px);
-    l.observations.push_back({l.host, tx.add_factor("visual", cost, {VariableRef::variable(l.variable)}), true});
+    l.observations.push_back({l.host, tx.add_factor("visual", l.host_factor, {VariableRef::variable(l.variable)}), true});
   }
   const std::vector<VariableRef> refs = {
       VariableRef::keyframe(l.host, StateBlock::Rotation), VariableRef::keyframe(l.host, StateBlock::Position),
@@ -107,8 +128,9 @@ void StereoOdometry::add_landmark(KeyframeId kf, const Eigen::Isometry3d& T_worl
   Landmark l;
   l.host = kf;
   l.bearing = Eigen::Vector3d(p.match.left_normalized.x(), p.match.left_normalized.y(), 1.0);
-  l.inverse_depth = 1.0 / p.match.depth;
-  l.host_right = p.match.right_pixel;
+  l.host_factor = std::make_shared<HostStereoFactor>(l.bearing, p.match.right_pixel, rig_.right.k(),
+                                                     rig_.T_left_right.inverse(), o_.sigma_px);
+  l.inverse_depth = best_fit_inverse_depth(*l.host_factor, 1.0 / p.match.depth);
   l.world = LandmarkMap::world_point(l, T_world_body, rig_.T_body_left);
   l.descriptor = p.descriptor;
   l.last_keyframe = kf;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "lvio/factor_graph.hpp"
+#include "reprojection_factor.hpp"
 
 namespace lvio::stereo {
 
@@ -25,7 +26,7 @@ struct Landmark {
   // A landmark enters the graph with its first observation from a keyframe other than its host: seen by its host
   // alone it constrains no pose, and a window holds thousands of such landmarks.
   VariableId variable = 0;                             // 0: not in the graph yet
-  Eigen::Vector2d host_right = Eigen::Vector2d::Zero();  // its ideal right pixel in the host, for the host's factor
+  std::shared_ptr<HostStereoFactor> host_factor;        // its host's right-camera match, added with the variable
   KeyframeId host = 0;
   Eigen::Vector3d bearing = Eigen::Vector3d::UnitZ();  // (x, y, 1) in the host's left camera, undistorted
   double inverse_depth = 0;                            // 1/m, mirrors the graph variable
