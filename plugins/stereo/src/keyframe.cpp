@@ -1,35 +1,12 @@
 // Keyframe creation: new ORB features, their left-right triangulation, re-finding lost landmarks by descriptor,
 // and the visual factors that tie this keyframe to the landmarks it sees.
 #include <opencv2/imgproc.hpp>
-#include <cmath>
 #include <unordered_set>
 
 #include "feature_grid.hpp"
 #include "stereo_odometry.hpp"
 
 namespace lvio::stereo {
-namespace {
-
-// The inverse depth at which the host's stereo factor is smallest, by Gauss-Newton from the triangulated one. The
-// triangulation minimizes a distance between rays, not the factor's pixel error; before the landmark's first
-// solve its world point is what the tracker localizes against, and it should be the depth that solve would give.
-double best_fit_inverse_depth(const HostStereoFactor& factor, double rho) {
-  for (int i = 0; i < 5; ++i) {
-    double r[2], j[2];
-    double* jacobians[] = {j};
-    const double* parameters[] = {&rho};
-    if (!factor.Evaluate(parameters, r, jacobians)) break;
-    const double jj = j[0] * j[0] + j[1] * j[1];
-    if (!(jj > 0)) break;
-    const double step = (j[0] * r[0] + j[1] * r[1]) / jj;
-    if (!(rho - step > 0)) break;
-    rho -= step;
-    if (std::abs(step) <= 1e-12 * rho) break;
-  }
-  return rho;
-}
-
-}  // namespace
 
 KeyframeState StereoOdometry::initial_state(Timestamp stamp, const Eigen::Isometry3d& T_world_body) const {
   KeyframeState s;
@@ -130,6 +107,7 @@ void StereoOdometry::add_landmark(KeyframeId kf, const Eigen::Isometry3d& T_worl
   l.bearing = Eigen::Vector3d(p.match.left_normalized.x(), p.match.left_normalized.y(), 1.0);
   l.host_factor = std::make_shared<HostStereoFactor>(l.bearing, p.match.right_pixel, rig_.right.k(),
                                                      rig_.T_left_right.inverse(), o_.sigma_px);
+  // Until a second keyframe sees it, the frames track against this depth: the one its first solve will give.
   l.inverse_depth = best_fit_inverse_depth(*l.host_factor, 1.0 / p.match.depth);
   l.world = LandmarkMap::world_point(l, T_world_body, rig_.T_body_left);
   l.descriptor = p.descriptor;

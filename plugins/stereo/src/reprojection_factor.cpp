@@ -1,5 +1,7 @@
 #include "reprojection_factor.hpp"
 
+#include <cmath>
+
 #include "lvio/so3.hpp"
 
 namespace lvio::stereo {
@@ -80,6 +82,23 @@ bool HostStereoFactor::Evaluate(double const* const* parameters, double* residua
   if (jacobians && jacobians[0])
     Eigen::Map<Eigen::Vector2d>{jacobians[0]} = Jp * R_rl_ * (-bearing_ / (rho * rho));
   return true;
+}
+
+double best_fit_inverse_depth(const HostStereoFactor& factor, double inverse_depth) {
+  double rho = inverse_depth;
+  for (int i = 0; i < 5; ++i) {
+    double r[2], j[2];
+    double* jacobians[] = {j};
+    const double* parameters[] = {&rho};
+    if (!factor.Evaluate(parameters, r, jacobians)) break;
+    const double jj = j[0] * j[0] + j[1] * j[1];
+    if (!(jj > 0)) break;
+    const double step = (j[0] * r[0] + j[1] * r[1]) / jj;
+    if (!(rho - step > 0)) break;
+    rho -= step;
+    if (std::abs(step) <= 1e-12 * rho) break;
+  }
+  return rho;
 }
 
 }  // namespace lvio::stereo

@@ -51,6 +51,10 @@ class HostStereoFactor final : public ceres::SizedCostFunction<2, 1> {
   double inv_sigma_;
 };
 
+// The inverse depth at which `factor` is smallest, by Gauss-Newton from `inverse_depth` (a triangulation, which
+// minimizes a distance between rays rather than the factor's pixel error); it stops at the last valid value.
+double best_fit_inverse_depth(const HostStereoFactor& factor, double inverse_depth);
+
 // Whitened pixel residual and its Jacobian with respect to the point in the camera frame.
 bool project_residual(const Eigen::Vector3d& P, const PinholeK& k, const Eigen::Vector2d& measured,
                       double inv_sigma, double* residuals, Eigen::Matrix<double, 2, 3>* J);

@@ -2,7 +2,9 @@
 // block (Ceres' EigenQuaternionManifold for rotations), which is the space the solver actually steps in.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
+#include <utility>
 
 #include "lvio_test/tangent_jacobians.hpp"
 #include "reprojection_factor.hpp"
@@ -81,6 +83,32 @@ TEST(HostStereoFactor, ConstrainsDepthAndMatchesNumericJacobian) {
   ASSERT_TRUE(f.Evaluate(far_blocks, r, nullptr));
   EXPECT_NEAR(std::abs(r[0]), kKitti.fx * 0.54 / 15 * (1 - 1 / 1.1), 0.2);
   expect_tangent_jacobians_match(f, {{1 / 8.0}}, {false});
+}
+
+// A match off its epipolar line (KITTI's right half is misaligned by up to 0.6 px) from a start 20 % too deep: the
+// fit lands where the factor's gradient vanishes, which a midpoint triangulation only approximates.
+TEST(HostStereoFactor, BestFitInverseDepthMinimizesTheFactor) {
+  const Eigen::Isometry3d T_rl = pose({0.002, -0.001, 0.003}, {-0.54, 0.002, 0.001});
+  const Eigen::Vector3d bearing(0.3, -0.1, 1.0);
+  const Eigen::Vector3d P = T_rl * (bearing * 25.0);
+  const Eigen::Vector2d u(kKitti.fx * P.x() / P.z() + kKitti.cx + 0.4, kKitti.fy * P.y() / P.z() + kKitti.cy + 0.6);
+  const HostStereoFactor f(bearing, u, kKitti, T_rl, 1.0);
+  auto cost_and_gradient = [&](double rho) {
+    double r[2], j[2];
+    double* jacobians[] = {j};
+    const double* blocks[] = {&rho};
+    EXPECT_TRUE(f.Evaluate(blocks, r, jacobians));
+    return std::make_pair(0.5 * (r[0] * r[0] + r[1] * r[1]), j[0] * r[0] + j[1] * r[1]);
+  };
+  const double start = 1 / 30.0;
+  const double rho = best_fit_inverse_depth(f, start);
+  const auto [cost, gradient] = cost_and_gradient(rho);
+  EXPECT_GT(cost_and_gradient(start).first, cost + 1);
+  EXPECT_NEAR(gradient, 0, 1e-9);
+  EXPECT_LT(cost, cost_and_gradient(rho * (1 + 1e-4)).first);
+  EXPECT_LT(cost, cost_and_gradient(rho * (1 - 1e-4)).first);
+  // What is left is the vertical offset, which no depth explains.
+  EXPECT_NEAR(std::sqrt(2 * cost), 0.6, 0.05);
 }
 
 TEST(ReprojectionFactor, RejectsPointsBehindTheCamera) {
