@@ -16,6 +16,7 @@ add_library(lvio_core SHARED
   src/plugin_slot.cpp
   src/pose_history.cpp
   src/pose_graph.cpp
+  src/pose_graph_apply.cpp
   src/relative_pose_factor.cpp
   src/robust_loss.cpp
   src/batched_cost.cpp

@@ -56,7 +56,7 @@ add_executable(lvio_marginalization_tests test_marginalization.cpp)
 target_link_libraries(lvio_marginalization_tests PRIVATE lvio::core lvio_test_support GTest::gtest_main)
 gtest_discover_tests(lvio_marginalization_tests PROPERTIES TIMEOUT 120)
 
-add_executable(lvio_pose_graph_tests test_pose_graph.cpp test_pose_graph_factors.cpp)
+add_executable(lvio_pose_graph_tests test_pose_graph.cpp test_pose_graph_factors.cpp test_pose_graph_transactions.cpp)
 target_include_directories(lvio_pose_graph_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)  # robust_loss.hpp
 target_link_libraries(lvio_pose_graph_tests PRIVATE lvio::core lvio_test_support GTest::gtest_main)
 gtest_discover_tests(lvio_pose_graph_tests PROPERTIES TIMEOUT 120)

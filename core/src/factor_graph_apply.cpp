@@ -83,6 +83,8 @@ void validate(const FactorGraph::Impl& g, const Transaction& tx) {
 }  // namespace
 
 void FactorGraph::apply(const Transaction& tx) {
+  if (tx.id_source() != impl_->ids.get())
+    throw std::invalid_argument("transaction: it was made for another graph (use this graph's own transaction())");
   std::lock_guard lock(impl_->mutex);
   validate(*impl_, tx);
   Impl& g = *impl_;

@@ -78,7 +78,12 @@ class PluginSlot final : public PluginContext {
   Transaction transaction() override { return host_.graph().transaction(); }
   void submit(const Transaction& tx) override { host_.submit(*this, tx); }
   void defer_answer(KeyframeId id) override { host_.defer_answer(*this, id); }
-  PoseGraph& pose_graph() override { return host_.poses(); }
+  const PoseGraph& pose_graph() const override { return host_.poses(); }
+  void register_pose_graph_family(const std::string& family, const FamilyOptions& defaults) override {
+    host_.poses().register_family(family, defaults);
+  }
+  Transaction pose_graph_transaction() override { return host_.poses().transaction(); }
+  void submit_to_pose_graph(const Transaction& tx) override { host_.poses().apply(tx); }
   void report_frame_pose(Timestamp stamp, const Eigen::Isometry3d& T) override {
     host_.report_frame_pose(*this, stamp, T);
   }

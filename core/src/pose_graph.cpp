@@ -9,71 +9,17 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "pose_graph_impl.hpp"
 #include "robust_loss.hpp"
 
 namespace lvio {
 
 namespace {
-
-std::string node_name(KeyframeId id) { return "node " + std::to_string(id); }
-VariableRef rotation_of(KeyframeId id) { return VariableRef::keyframe(id, StateBlock::Rotation); }
-VariableRef position_of(KeyframeId id) { return VariableRef::keyframe(id, StateBlock::Position); }
-
+using Impl = PoseGraph::Impl;
+const auto node_name = Impl::node_name;
+const auto rotation_of = Impl::rotation_of;
+const auto position_of = Impl::position_of;
 }  // namespace
-
-struct PoseGraph::Impl {
-  // One parameter block: a node's rotation (x, y, z, w) or position, or a plugin variable.
-  struct Block {
-    std::vector<double> values;
-    std::shared_ptr<ceres::Manifold> manifold;
-    bool fixed = false;
-    std::uint64_t revision = 0;  // bumped by set_pose/set_variable_value: a solve never overwrites a newer value
-  };
-  struct Factor {
-    std::string family;
-    std::shared_ptr<ceres::CostFunction> cost;
-    std::vector<VariableRef> refs;
-  };
-
-  mutable std::mutex mutex;
-  std::mutex solve_mutex;
-  std::map<KeyframeId, Timestamp> nodes;
-  std::map<VariableId, std::string> labels;
-  std::map<VariableRef, Block> blocks;
-  std::map<FactorId, Factor> factors;
-  std::map<std::string, FamilyOptions> families;
-  VariableId next_variable = 1;
-  FactorId next_factor = 1;
-  std::shared_ptr<ceres::Manifold> quaternion = std::make_shared<ceres::EigenQuaternionManifold>();
-
-  void store(KeyframeId id, const Eigen::Isometry3d& T) {
-    const Eigen::Quaterniond q = Eigen::Quaterniond(T.rotation()).normalized();
-    blocks[rotation_of(id)].values = {q.x(), q.y(), q.z(), q.w()};
-    blocks[position_of(id)].values = {T.translation().x(), T.translation().y(), T.translation().z()};
-  }
-  Eigen::Isometry3d load(KeyframeId id) const {
-    const std::vector<double>& q = blocks.at(rotation_of(id)).values;
-    const std::vector<double>& p = blocks.at(position_of(id)).values;
-    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    T.linear() = Eigen::Quaterniond(q[3], q[0], q[1], q[2]).normalized().toRotationMatrix();
-    T.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
-    return T;
-  }
-  void require_node(KeyframeId id, const std::string& caller) const {
-    if (!nodes.count(id)) throw std::invalid_argument(caller + ": unknown " + node_name(id));
-  }
-  Block& variable(VariableId id, const std::string& caller) {
-    auto it = blocks.find(VariableRef::variable(id));
-    if (it == blocks.end()) throw std::invalid_argument(caller + ": unknown variable " + std::to_string(id));
-    return it->second;
-  }
-  FamilyOptions& family(const std::string& name, const std::string& caller) {
-    auto it = families.find(name);
-    if (it == families.end())
-      throw std::invalid_argument(caller + ": factor family '" + name + "' was never registered");
-    return it->second;
-  }
-};
 
 PoseGraph::PoseGraph(PoseGraphSettings settings) : settings_(settings), impl_(std::make_unique<Impl>()) {
   if (settings_.max_iterations < 1) throw std::invalid_argument("pose_graph.max_iterations must be >= 1");
@@ -165,11 +111,9 @@ void PoseGraph::set_fixed(KeyframeId id, bool fixed) {
 
 VariableId PoseGraph::add_variable(const std::string& label, std::vector<double> initial,
                                    std::shared_ptr<ceres::Manifold> manifold) {
-  if (initial.empty()) throw std::invalid_argument("add_variable: variable '" + label + "' has no values");
-  if (manifold && manifold->AmbientSize() != static_cast<int>(initial.size()))
-    throw std::invalid_argument("add_variable: variable '" + label + "': manifold size does not match its values");
+  Impl::check_variable("add_variable", label, initial, manifold.get());
   std::lock_guard lock(impl_->mutex);
-  const VariableId id = impl_->next_variable++;
+  const VariableId id = impl_->ids->variable++;
   impl_->labels.emplace(id, label);
   impl_->blocks.emplace(VariableRef::variable(id), Impl::Block{std::move(initial), std::move(manifold), false, 0});
   return id;
@@ -196,8 +140,11 @@ void PoseGraph::set_variable_fixed(VariableId id, bool fixed) {
   impl_->variable(id, "set_variable_fixed").fixed = fixed;
 }
 
-FactorId PoseGraph::add_relative(const std::string& family, KeyframeId a, KeyframeId b, const Eigen::Isometry3d& T_a_b,
-                                 const Matrix6d& information) {
+namespace {
+
+// add_relative's factor, checked: distinct nodes, a finite T_a_b, an information matrix with a square root.
+Transaction::NewFactor relative_factor(const std::string& family, KeyframeId a, KeyframeId b,
+                                       const Eigen::Isometry3d& T_a_b, const Matrix6d& information) {
   const std::string what = "add_relative(" + family + ", " + node_name(a) + " -> " + node_name(b) + ")";
   if (a == b) throw std::invalid_argument(what + ": both ends are the same node");
   if (!T_a_b.matrix().allFinite()) throw std::invalid_argument(what + ": T_a_b has non-finite entries");
@@ -207,35 +154,30 @@ FactorId PoseGraph::add_relative(const std::string& family, KeyframeId a, Keyfra
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(what + ": " + e.what());
   }
-  return add_factor(family, std::make_shared<RelativePoseFactor>(T_a_b, L),
-                    {rotation_of(a), position_of(a), rotation_of(b), position_of(b)});
+  return {0, family, std::make_shared<RelativePoseFactor>(T_a_b, L),
+          {rotation_of(a), position_of(a), rotation_of(b), position_of(b)}};
+}
+
+}  // namespace
+
+FactorId PoseGraph::add_relative(const std::string& family, KeyframeId a, KeyframeId b, const Eigen::Isometry3d& T_a_b,
+                                 const Matrix6d& information) {
+  Transaction::NewFactor f = relative_factor(family, a, b, T_a_b, information);
+  return add_factor(family, std::move(f.cost), f.refs);
+}
+
+FactorId add_relative(Transaction& tx, const std::string& family, KeyframeId a, KeyframeId b,
+                      const Eigen::Isometry3d& T_a_b, const Matrix6d& information) {
+  Transaction::NewFactor f = relative_factor(family, a, b, T_a_b, information);
+  return tx.add_factor(family, std::move(f.cost), std::move(f.refs));
 }
 
 FactorId PoseGraph::add_factor(const std::string& family, std::shared_ptr<ceres::CostFunction> cost,
                                const std::vector<VariableRef>& refs) {
-  const std::string what = "add_factor(" + family + ")";
-  if (!cost) throw std::invalid_argument(what + ": null cost function");
   std::lock_guard lock(impl_->mutex);
-  impl_->family(family, "add_factor");
-  const auto& sizes = cost->parameter_block_sizes();
-  if (sizes.size() != refs.size())
-    throw std::invalid_argument(what + ": the cost takes " + std::to_string(sizes.size()) + " blocks, got " +
-                                std::to_string(refs.size()));
-  for (std::size_t i = 0; i < refs.size(); ++i) {
-    const VariableRef& r = refs[i];
-    const std::string block = what + " block " + std::to_string(i);
-    if (r.kind == VariableRef::Kind::Keyframe) {
-      impl_->require_node(r.id, block);
-      if (r.block != StateBlock::Rotation && r.block != StateBlock::Position)
-        throw std::invalid_argument(block + ": a pose graph node has only Rotation and Position");
-    }
-    const Impl::Block& b = r.kind == VariableRef::Kind::Keyframe ? impl_->blocks.at(r) : impl_->variable(r.id, block);
-    const int size = static_cast<int>(b.values.size());
-    if (size != sizes[i])
-      throw std::invalid_argument(block + " has size " + std::to_string(size) + ", the cost expects " +
-                                  std::to_string(sizes[i]));
-  }
-  const FactorId id = impl_->next_factor++;
+  impl_->check_factor("add_factor(" + family + ")", family, cost.get(), refs,
+                      [this](const VariableRef& r) { return impl_->size_of(r); });
+  const FactorId id = impl_->ids->factor++;
   impl_->factors.emplace(id, Impl::Factor{family, std::move(cost), refs});
   return id;
 }
@@ -315,7 +257,9 @@ PoseGraph::Result PoseGraph::solve() {
     result.message = "solution unusable: " + result.message;
   } else {
     for (const auto& [r, b] : blocks) {
-      Impl::Block& live = impl_->blocks.at(r);
+      auto it = impl_->blocks.find(r);  // a transaction may have removed the variable meanwhile
+      if (it == impl_->blocks.end()) continue;
+      Impl::Block& live = it->second;
       if (b.fixed || live.fixed || live.revision != b.revision) continue;
       live.values = b.values;
       if (r.kind == VariableRef::Kind::Keyframe) result.corrected[r.id] = Eigen::Isometry3d::Identity();

@@ -43,8 +43,8 @@ class PositionPrior final : public lvio::Plugin {
     lvio::FamilyOptions family;
     family.loss = lvio::RobustLoss::Huber;
     family.loss_scale = 3.0;  // a fix more than 3 sigma off is down-weighted
-    ctx.register_family("position", family);               // the sliding window
-    ctx.pose_graph().register_family("position", family);  // every keyframe, in global optimizations
+    ctx.register_family("position", family);             // the sliding window
+    ctx.register_pose_graph_family("position", family);  // every keyframe, in global optimizations
     ctx.subscribe(ctx.channel("fix"), [this](const lvio::Measurement& m) { on_fix(m); });
   }
 
@@ -84,7 +84,9 @@ class PositionPrior final : public lvio::Plugin {
       lvio::Transaction tx = ctx_->transaction();
       tx.add_factor("position", cost, {block});
       ctx_->submit(tx);
-      ctx_->pose_graph().add_factor("position", cost, {block});
+      lvio::Transaction global = ctx_->pose_graph_transaction();
+      global.add_factor("position", cost, {block});
+      ctx_->submit_to_pose_graph(global);
       ctx_->diagnostics().count("fixes_used");
       if (++used_ % global_every_ == 0) ctx_->request_global_optimization();
       f = fixes_.erase(f);

@@ -36,7 +36,7 @@ class LoopJolt final : public Plugin {
     if (offset.size() != 3) throw std::invalid_argument("offset: expected 3 numbers (m), got " + std::to_string(offset.size()));
     offset_ = Eigen::Vector3d(offset[0], offset[1], offset[2]);
     sigma_ = params.get_double("sigma");
-    ctx.pose_graph().register_family("loop", {});
+    ctx.register_pose_graph_family("loop", {});
   }
 
   void on_keyframe(const KeyframeEvent& ev) override {
@@ -60,7 +60,9 @@ class LoopJolt final : public Plugin {
     const Matrix6d information =
         (RelativePoseFactor::diagonal_sqrt_information(sigma_, sigma_ / 10).transpose() *
          RelativePoseFactor::diagonal_sqrt_information(sigma_, sigma_ / 10));
-    ctx_->pose_graph().add_relative("loop", old->id, target_->id, old_state->pose().inverse() * displaced, information);
+    Transaction tx = ctx_->pose_graph_transaction();
+    add_relative(tx, "loop", old->id, target_->id, old_state->pose().inverse() * displaced, information);
+    ctx_->submit_to_pose_graph(tx);
     ctx_->diagnostics().count("loops");
     ctx_->request_global_optimization(WindowMotion::Follow);
   }

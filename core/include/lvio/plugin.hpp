@@ -74,10 +74,16 @@ class PluginContext {
   // keyframe), in a transaction that answers it, possibly an empty one. The solve waits at most
   // scheduler.solve_wait for it: of data time in deterministic runs, of wall time in threaded ones.
   virtual void defer_answer(KeyframeId id) = 0;
-  // The keyframe pose graph, for global factors (GPS positions, loops) on any keyframe: its nodes are the
-  // keyframes, and request_global_optimization() solves it and moves the keyframes with the solution. Requests
-  // that come while one is pending are merged; Follow wins over Hold.
-  virtual PoseGraph& pose_graph() = 0;
+  // The keyframe pose graph, read-only, for global factors (GPS positions, loops) on any keyframe: its nodes are
+  // the keyframes, and request_global_optimization() solves it and moves the keyframes with the solution.
+  // Requests that come while one is pending are merged; Follow wins over Hold.
+  virtual const PoseGraph& pose_graph() const = 0;
+  // From configure(): a factor family of the pose graph; registering a name twice keeps the first options.
+  virtual void register_pose_graph_family(const std::string& name, const FamilyOptions& defaults) = 0;
+  // A plugin changes the pose graph only with its transactions (variables, values, fixed flags, factors and
+  // removals; no keyframes): applied whole, or nothing of it (std::invalid_argument naming what is wrong).
+  virtual Transaction pose_graph_transaction() = 0;
+  virtual void submit_to_pose_graph(const Transaction& tx) = 0;
   // One output pose per processed frame; stored relative to the newest keyframe so it follows later corrections.
   virtual void report_frame_pose(Timestamp stamp, const Eigen::Isometry3d& T_world_body) = 0;
   virtual void request_global_optimization(WindowMotion window = WindowMotion::Hold) = 0;

@@ -18,6 +18,7 @@
 #include "lvio/factor_graph.hpp"
 #include "lvio/keyframe_state.hpp"
 #include "lvio/relative_pose_factor.hpp"
+#include "lvio/transaction.hpp"
 
 namespace lvio {
 
@@ -93,16 +94,28 @@ class PoseGraph {
   std::size_t factor_count() const;
   std::size_t factor_count(const std::string& family) const;
 
+  // What plugins change the pose graph with (PluginContext::submit_to_pose_graph): variables, their values and
+  // fixed flags, factors and removals, with ids reserved from this graph. apply() checks it whole and applies all
+  // of it or, throwing std::invalid_argument, nothing; it refuses keyframes, keyframe states and answers (the
+  // nodes are the window's keyframes), fixed flags on nodes, and transactions made by another graph.
+  Transaction transaction() const;
+  void apply(const Transaction& tx);
+
   // Solves every node and variable the factors touch, on copies outside the lock (so factors and nodes keep
   // arriving meanwhile); one solve at a time. An unusable solution writes nothing back.
   Result solve();
 
   const PoseGraphSettings& settings() const { return settings_; }
 
+  struct Impl;  // core/src/pose_graph_impl.hpp
+
  private:
-  struct Impl;
   PoseGraphSettings settings_;
   std::unique_ptr<Impl> impl_;
 };
+
+// add_relative() into a pose-graph transaction, checked the same way before it is added.
+FactorId add_relative(Transaction& tx, const std::string& family, KeyframeId a, KeyframeId b,
+                      const Eigen::Isometry3d& T_a_b, const Matrix6d& information);
 
 }  // namespace lvio

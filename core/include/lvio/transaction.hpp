@@ -8,6 +8,8 @@
 // Applied in this order: keyframes, variables, values and constant flags, factors, then removals; a factor may
 // not name a block the same transaction removes.
 //
+// The keyframe pose graph takes transactions too (PoseGraph::transaction), without keyframes or answers.
+//
 // A transaction can also answer keyframes: it carries the plugin's factors for a keyframe another plugin made,
 // which that keyframe's solve waits for when the plugin said it would answer later (PluginContext::defer_answer).
 #include <ceres/cost_function.h>
@@ -81,6 +83,8 @@ class Transaction {
   const std::vector<VariableId>& removed_variables() const { return removed_variables_; }
   const std::vector<KeyframeId>& removed_keyframes() const { return removed_keyframes_; }
   const std::vector<KeyframeId>& answers() const { return answers_; }
+  // The graph whose ids it reserved: a graph applies only its own transactions.
+  const GraphIds* id_source() const { return ids_.get(); }
 
  private:
   std::shared_ptr<GraphIds> ids_;

@@ -73,7 +73,7 @@ class GpsPlugin final : public Plugin {
     family.loss = RobustLoss::Huber;
     family.loss_scale = 3.0;
     ctx.register_family("gps", family);               // the sliding window
-    ctx.pose_graph().register_family("gps", family);  // every keyframe, in global optimizations
+    ctx.register_pose_graph_family("gps", family);  // every keyframe, in global optimizations
     // Without an anchored first keyframe nothing else fixes the world frame, so it is ENU itself.
     world_is_enu_ = !ctx.graph().settings().anchor_first_keyframe;
     ctx.subscribe(ctx.channel("gnss"), [this](const Measurement& m) { on_fix(m); });
@@ -138,11 +138,13 @@ class GpsPlugin final : public Plugin {
       alignment_ = tx.add_variable("gps.T_enu_world", {0, 0, 0, 0});
       if (world_is_enu_) tx.set_constant(VariableRef::variable(*alignment_), true);
       ctx_->submit(tx);
-      global_alignment_ = ctx_->pose_graph().add_variable("gps.T_enu_world", {0, 0, 0, 0});
+      Transaction global = ctx_->pose_graph_transaction();
+      global_alignment_ = global.add_variable("gps.T_enu_world", {0, 0, 0, 0});
       if (world_is_enu_) {
-        ctx_->pose_graph().set_variable_fixed(*global_alignment_, true);
+        global.set_constant(VariableRef::variable(*global_alignment_), true);
         aligned_ = true;
       }
+      ctx_->submit_to_pose_graph(global);
     }
     if (!aligned_) {
       waiting_.push_back(m);
@@ -170,7 +172,9 @@ class GpsPlugin final : public Plugin {
     Transaction tx = ctx_->transaction();
     tx.set_variable_value(*alignment_, {yaw, t.x(), t.y(), t.z()});
     ctx_->submit(tx);
-    ctx_->pose_graph().set_variable_value(*global_alignment_, {yaw, t.x(), t.y(), t.z()});
+    Transaction global = ctx_->pose_graph_transaction();
+    global.set_variable_value(*global_alignment_, {yaw, t.x(), t.y(), t.z()});
+    ctx_->submit_to_pose_graph(global);
     aligned_ = true;
     ctx_->diagnostics().count("aligned");
   }
@@ -213,12 +217,13 @@ class GpsPlugin final : public Plugin {
     ctx_->submit(tx);
     // The pose graph has no velocities: the lever from the keyframe to the fix uses the window's, held fixed.
     if (const auto kf = ctx_->graph().keyframe(m.keyframe)) {
-      PoseGraph& pg = ctx_->pose_graph();
-      const VariableId v = pg.add_variable("gps.velocity", {kf->velocity.x(), kf->velocity.y(), kf->velocity.z()});
-      pg.set_variable_fixed(v, true);
-      pg.add_factor("gps", cost,
-                    {VariableRef::keyframe(m.keyframe, StateBlock::Position), VariableRef::variable(v),
-                     VariableRef::variable(*global_alignment_)});
+      Transaction global = ctx_->pose_graph_transaction();
+      const VariableId v = global.add_variable("gps.velocity", {kf->velocity.x(), kf->velocity.y(), kf->velocity.z()});
+      global.set_constant(VariableRef::variable(v), true);
+      global.add_factor("gps", cost,
+                        {VariableRef::keyframe(m.keyframe, StateBlock::Position), VariableRef::variable(v),
+                         VariableRef::variable(*global_alignment_)});
+      ctx_->submit_to_pose_graph(global);
     }
     ctx_->diagnostics().count("accepted");
     last_accepted_ = m.fix.stamp;

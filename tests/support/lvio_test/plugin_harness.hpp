@@ -79,7 +79,12 @@ class PluginHarness : public PluginContext {
     }
   }
   void defer_answer(KeyframeId id) override { owed_.insert(id); }
-  PoseGraph& pose_graph() override { return poses_; }
+  const PoseGraph& pose_graph() const override { return poses_; }
+  void register_pose_graph_family(const std::string& family, const FamilyOptions& defaults) override {
+    poses_.register_family(family, defaults);
+  }
+  Transaction pose_graph_transaction() override { return poses_.transaction(); }
+  void submit_to_pose_graph(const Transaction& tx) override { poses_.apply(tx); }
   void report_frame_pose(Timestamp stamp, const Eigen::Isometry3d& T) override { frame_poses[stamp] = T; }
   void request_global_optimization(WindowMotion = WindowMotion::Hold) override {}
   void provide_pose_prediction(PosePredictor p) override { predictor = std::move(p); }
