@@ -4,6 +4,8 @@
 #include <ceres/solver.h>
 
 #include <chrono>
+#include <functional>
+#include <numeric>
 
 #include "batched_cost.hpp"
 #include "factor_graph_impl.hpp"
@@ -176,16 +178,36 @@ SolveReport FactorGraph::solve_local() {
   }
   // Factors of one family on the same blocks (a keyframe pair's lidar points, a landmark's two cameras in one
   // keyframe) enter as one residual block, in the order of their first member (batched_cost.hpp).
-  auto same_blocks_less = [&](std::size_t a, std::size_t b) {
-    return std::tie(residuals[a].family, residuals[a].refs) < std::tie(residuals[b].family, residuals[b].refs);
+  // Grouped by sorting indices on (family number, block addresses, index), which compares integers and pointers
+  // only; blocks and addresses correspond one to one.
+  std::map<std::string, int> family_number;
+  for (const auto& [name, o] : families) family_number.emplace(name, static_cast<int>(family_number.size()));
+  std::vector<int> family_of(residuals.size());
+  for (std::size_t i = 0; i < residuals.size(); ++i) family_of[i] = family_number.at(residuals[i].family);
+  auto key_less = [&](std::size_t a, std::size_t b) {
+    if (family_of[a] != family_of[b]) return family_of[a] < family_of[b];
+    const std::size_t na = residuals[a].refs.size(), nb = residuals[b].refs.size();
+    if (na != nb) return na < nb;
+    for (std::size_t k = 0; k < na; ++k)
+      if (params[params_at[a] + k] != params[params_at[b] + k])
+        return std::less<const double*>()(params[params_at[a] + k], params[params_at[b] + k]);
+    return a < b;
   };
-  std::map<std::size_t, std::size_t, decltype(same_blocks_less)> group_of(same_blocks_less);
+  std::vector<std::size_t> order(residuals.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(), key_less);
   std::vector<std::vector<std::size_t>> groups;
-  for (std::size_t i = 0; i < residuals.size(); ++i) {
-    auto [it, fresh] = group_of.emplace(i, groups.size());
-    if (fresh) groups.emplace_back();
-    groups[it->second].push_back(i);
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    const std::size_t i = order[k];
+    const bool same = k > 0 && family_of[i] == family_of[order[k - 1]] &&
+                      std::equal(params.begin() + params_at[i], params.begin() + params_at[i] + residuals[i].refs.size(),
+                                 params.begin() + params_at[order[k - 1]],
+                                 params.begin() + params_at[order[k - 1]] + residuals[order[k - 1]].refs.size());
+    if (!same) groups.emplace_back();
+    groups.back().push_back(i);
   }
+  // In the order of their first members, as the residuals came.
+  std::sort(groups.begin(), groups.end(), [](const auto& a, const auto& b) { return a.front() < b.front(); });
   std::vector<std::unique_ptr<BatchedCost>> batches;
   std::vector<ceres::ResidualBlockId> group_block;
   std::vector<std::size_t> group_index(residuals.size());
