@@ -123,10 +123,37 @@ bool StereoOdometry::make_keyframe(Timestamp stamp, Eigen::Isometry3d& T_world_b
   cv::Mat mask(left.size(), CV_8U, cv::Scalar(255));
   for (const Track& tr : tracks_)
     cv::circle(mask, tr.pixel, static_cast<int>(o_.min_feature_distance), cv::Scalar(0), -1);
+  // New features, landmarks re-found among them, and the rest triangulated. A restart needs them before its
+  // keyframe exists (relocalization sets its pose, and without enough new points there is no keyframe).
   Features f;
-  {
-    ScopedTimer to(ctx_.diagnostics(), "orb");
-    f = orb_.extract(left, mask);
+  MapMatches refound;
+  std::vector<NewPoint> fresh;
+  auto find_features = [&] {
+    {
+      ScopedTimer to(ctx_.diagnostics(), "orb");
+      f = orb_.extract(left, mask);
+    }
+    // A restart with a predictor is still in the map's frame: relocalize against it. Without one, the map's frame
+    // is lost and the restart is a new segment.
+    if (!restart) {
+      refound = refind(f, T_world_body, o_.refind_radius);
+    } else if (predictor_active_) {
+      if (auto r = relocalize(f, T_world_body)) {
+        T_world_body = r->T_world_body;
+        refound = std::move(r->matches);
+      }
+    }
+    ctx_.diagnostics().count("refound", static_cast<std::int64_t>(refound.size()));
+    std::vector<bool> used(f.keypoints.size(), false);
+    for (const auto& [k, id] : refound) used[k] = true;
+    fresh = new_points(f, used, left_pyr, right_pyr);
+  };
+  if (restart) {
+    find_features();
+    if (static_cast<int>(fresh.size()) <= o_.min_tracked) {
+      ctx_.diagnostics().count("restart_failed");
+      return false;
+    }
   }
   // Tracked landmarks seen by the right camera too: a second ray per keyframe is what keeps scale from drifting.
   std::vector<std::optional<StereoMatch>> tracked_stereo(tracks_.size());
@@ -141,27 +168,9 @@ bool StereoOdometry::make_keyframe(Timestamp stamp, Eigen::Isometry3d& T_world_b
     }
     tracked_stereo = stereo_.match(left_pyr, right_pyr, pixels, depths);
   }
-  // A restart with a predictor is still in the map's frame: relocalize against it. Without one, the map's frame is
-  // lost and the restart is a new segment.
-  MapMatches refound;
-  if (!restart) {
-    refound = refind(f, T_world_body, o_.refind_radius);
-  } else if (predictor_active_) {
-    if (auto r = relocalize(f, T_world_body)) {
-      T_world_body = r->T_world_body;
-      refound = std::move(r->matches);
-    }
-  }
-  ctx_.diagnostics().count("refound", static_cast<std::int64_t>(refound.size()));
-  std::vector<bool> used(f.keypoints.size(), false);
-  for (const auto& [k, id] : refound) used[k] = true;
-  const std::vector<NewPoint> fresh = new_points(f, used, left_pyr, right_pyr);
-  if (restart && static_cast<int>(fresh.size()) <= o_.min_tracked) {
-    ctx_.diagnostics().count("restart_failed");
-    return false;
-  }
 
-  // The keyframe, its observations, its new landmarks and the landmarks leaving the window: one transaction.
+  // The keyframe with the observations of its tracked landmarks goes first, so that its solve can start while the
+  // new features are found (a threaded run's solve overlaps them; an inline one runs after this task, with both).
   Transaction tx = ctx_.transaction();
   const KeyframeId kf = tx.add_keyframe(initial_state(stamp, T_world_body));
   // A restart with nothing to tie it to the earlier keyframes (no IMU prediction) would leave the new segment
@@ -185,17 +194,27 @@ bool StereoOdometry::make_keyframe(Timestamp stamp, Eigen::Isometry3d& T_world_b
     note_flow(*l, tracks_[i].pixel);
     observe(*l, kf, tracks_[i].pixel, tracked_stereo[i], tx);
   }
+
+  // Then the re-found landmarks' observations, the new landmarks (in the map; they enter the graph with their
+  // next keyframe) and the landmarks leaving the window. A restart's keyframe waits for its relocalized
+  // observations, which are all that ties it to the map.
+  Transaction rest = ctx_.transaction();
+  Transaction& tail = restart ? tx : rest;
+  if (!restart) {
+    ctx_.submit(tx);
+    find_features();
+  }
   for (const auto& [k, id] : refound) {
     Landmark* l = map_.find(id);
     note_flow(*l, f.keypoints[k].pt);
-    observe(*l, kf, f.keypoints[k].pt, std::nullopt, tx);
+    observe(*l, kf, f.keypoints[k].pt, std::nullopt, tail);
     tracks_.push_back({id, f.keypoints[k].pt});
   }
   for (const NewPoint& p : fresh) add_landmark(kf, T_world_body, p);
   ctx_.diagnostics().count("landmarks_created", static_cast<std::int64_t>(fresh.size()));
   ctx_.diagnostics().count("keyframes");
-  prune(tx);
-  ctx_.submit(tx);
+  prune(tail);
+  ctx_.submit(tail);
 
   auto grid = make_feature_grid(kf, o_.grid_rows, o_.grid_cols, left.cols, left.rows, flows);
   auto m = std::make_shared<Measurement>();
