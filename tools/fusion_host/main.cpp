@@ -1,6 +1,10 @@
 // fusion_host: runs a composed sensor-fusion system on a dataset and writes the trajectory and run reports.
 #include <spdlog/spdlog.h>
 
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
+
 #include <cstdio>
 #include <filesystem>
 
@@ -72,9 +76,21 @@ int run(const lvio::host::CommandLine& cl) {
   return 0;
 }
 
+// A stream's messages are large and short-lived: an image pair is 1 MB, a Velodyne scan's cloud 3 MB, allocated by
+// the source and freed on a plugin's thread. glibc serves blocks that size with mmap and unmaps them on free, so each
+// message page-faults its memory in afresh (drive_0013, three sensors: 0.3 s of kernel time in a 1.6 s run).
+// Served from the heap and not trimmed, freed messages are reused; the cost is keeping the run's peak.
+void keep_freed_messages() {
+#ifdef __GLIBC__
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's largest
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+#endif
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  keep_freed_messages();
   spdlog::set_pattern("[%l] %v");
   try {
     const auto cl = lvio::host::parse_command_line(argc, argv);
