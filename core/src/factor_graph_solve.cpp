@@ -6,6 +6,7 @@
 #include <chrono>
 #include <functional>
 #include <numeric>
+#include <stdexcept>
 
 #include "batched_cost.hpp"
 #include "factor_graph_impl.hpp"
@@ -70,24 +71,41 @@ SolveReport FactorGraph::solve_local() {
       std::sort(v.begin(), v.end(), less);
       v.erase(std::unique(v.begin(), v.end(), equal), v.end());
     };
-    std::vector<Chosen> chosen, extra;
+    // Most factors in a row share a family: the name is looked up when it changes.
+    const std::string* last_family = nullptr;
+    bool last_wanted = false;
+    auto is_wanted = [&](const Impl::FactorEntry& f) {
+      if (!last_family || f.family != *last_family) {
+        last_family = &f.family;
+        last_wanted = wanted.at(f.family);
+      }
+      return last_wanted;
+    };
+    std::vector<FactorId> window_ids;
     for (KeyframeId k : free) {
       auto owner = impl_->factors_of.find({VariableRef::Kind::Keyframe, k});
-      if (owner == impl_->factors_of.end()) continue;
-      for (FactorId id : owner->second) {
-        const auto& f = impl_->factors.at(id);
-        if (wanted.at(f.family)) chosen.emplace_back(id, &f);
-      }
+      if (owner != impl_->factors_of.end()) window_ids.insert(window_ids.end(), owner->second.begin(), owner->second.end());
     }
-    sort_unique(chosen, by_id, same_id);
+    std::sort(window_ids.begin(), window_ids.end());
+    window_ids.erase(std::unique(window_ids.begin(), window_ids.end()), window_ids.end());
+    // The window holds most live factors, so walking the id-ordered map beats a lookup per id.
+    std::vector<Chosen> chosen, extra;
+    chosen.reserve(window_ids.size());
+    auto entry = impl_->factors.begin();
+    for (FactorId id : window_ids) {
+      while (entry != impl_->factors.end() && entry->first < id) ++entry;
+      if (entry == impl_->factors.end() || entry->first != id) throw std::logic_error("factor index out of step");
+      if (is_wanted(entry->second)) chosen.emplace_back(id, &entry->second);
+    }
     // A window's factors name a few dozen keyframe blocks tens of thousands of times, and variables a few times
     // each: the keyframe blocks go to a small set, the variables to a vector sorted once.
-    std::set<VariableRef> keyframe_blocks;
+    std::vector<VariableRef> keyframe_blocks;  // sorted; a few dozen, searched in place
     std::vector<VariableRef> variables;
     auto note = [&](const std::vector<VariableRef>& refs) {
       for (const VariableRef& r : refs) {
         if (r.kind == VariableRef::Kind::Keyframe) {
-          keyframe_blocks.insert(r);
+          auto at = std::lower_bound(keyframe_blocks.begin(), keyframe_blocks.end(), r);
+          if (at == keyframe_blocks.end() || !(*at == r)) keyframe_blocks.insert(at, r);
         } else {
           variables.push_back(r);
         }
@@ -108,12 +126,12 @@ SolveReport FactorGraph::solve_local() {
       if (vo == impl_->variable_only_of.end()) continue;
       for (FactorId id : vo->second) {
         const auto& f = impl_->factors.at(id);
-        if (wanted.at(f.family) && std::all_of(f.refs.begin(), f.refs.end(), is_touched)) extra.emplace_back(id, &f);
+        if (is_wanted(f) && std::all_of(f.refs.begin(), f.refs.end(), is_touched)) extra.emplace_back(id, &f);
       }
     }
     for (FactorId id : impl_->floating) {
       const auto& f = impl_->factors.at(id);
-      if (wanted.at(f.family)) extra.emplace_back(id, &f);
+      if (is_wanted(f)) extra.emplace_back(id, &f);
     }
     // Factors enter the problem in id order, whichever index found them.
     sort_unique(extra, by_id, same_id);
