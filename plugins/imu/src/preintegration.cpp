@@ -3,6 +3,23 @@
 #include "so3_jacobians.hpp"
 
 namespace lvio::imu {
+namespace {
+
+// The mid-point rule's error on a step's mean rate, -dt1²·f''/12, with f'' the second divided difference of the
+// step's two samples and the one before, as a variance per axis. The difference's own share of the white sensor
+// noise (density n) is taken out, so that a smooth signal sampled fast adds nothing and a coarse one (10 Hz OXTS
+// on a car) adds what its samples show of the motion between them.
+Eigen::Vector3d discretization_variance(const Eigen::Vector3d& f_before, const Eigen::Vector3d& f0,
+                                        const Eigen::Vector3d& f1, double dt0, double dt1, double n) {
+  const double c = dt1 * dt1 / (6 * (dt0 + dt1));  // dt1²/12 · 2/(dt0 + dt1)
+  const Eigen::Vector3d e = c * ((f1 - f0) / dt1 - (f0 - f_before) / dt0);
+  const double sample_variance = 2 * n * n / (dt0 + dt1);
+  const double noise =
+      c * c * sample_variance * (1 / (dt1 * dt1) + (1 / dt0 + 1 / dt1) * (1 / dt0 + 1 / dt1) + 1 / (dt0 * dt0));
+  return (e.array().square() - noise).max(0.0).matrix();
+}
+
+}  // namespace
 
 Preintegration::Preintegration(const Eigen::Vector3d& acc0, const Eigen::Vector3d& gyr0, const Eigen::Vector3d& ba,
                                const Eigen::Vector3d& bg, const NoiseDensities& noise)
@@ -13,6 +30,7 @@ Preintegration::Preintegration(const Eigen::Vector3d& acc0, const Eigen::Vector3
 void Preintegration::reset() {
   acc_prev_ = acc0_;
   gyr_prev_ = gyr0_;
+  dt_before_ = 0;
   sum_dt_ = 0;
   delta_p_.setZero();
   delta_v_.setZero();
@@ -84,9 +102,22 @@ void Preintegration::integrate(const Step& s) {
   q << Eigen::Vector3d::Constant(na), Eigen::Vector3d::Constant(ng), Eigen::Vector3d::Constant(na),
       Eigen::Vector3d::Constant(ng), Eigen::Vector3d::Constant(noise_.acc_w * noise_.acc_w / dt),
       Eigen::Vector3d::Constant(noise_.gyr_w * noise_.gyr_w / dt);
+  // The rule's own error, from the second step on (the first has no sample before it); added to both halves, twice
+  // over, so that their mean carries it once.
+  if (dt_before_ > 0) {
+    const Eigen::Vector3d da = discretization_variance(acc_before_, acc_prev_, s.acc, dt_before_, dt, noise_.acc_n);
+    const Eigen::Vector3d dg = discretization_variance(gyr_before_, gyr_prev_, s.gyr, dt_before_, dt, noise_.gyr_n);
+    q.segment<3>(0) += 2 * da;
+    q.segment<3>(6) += 2 * da;
+    q.segment<3>(3) += 2 * dg;
+    q.segment<3>(9) += 2 * dg;
+  }
   jacobian_ = F * jacobian_;
   covariance_ = F * covariance_ * F.transpose() + V * q.asDiagonal() * V.transpose();
 
+  acc_before_ = acc_prev_;
+  gyr_before_ = gyr_prev_;
+  dt_before_ = dt;
   acc_prev_ = s.acc;
   gyr_prev_ = s.gyr;
   sum_dt_ += dt;

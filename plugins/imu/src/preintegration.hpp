@@ -1,6 +1,7 @@
 #pragma once
 // IMU preintegration between two keyframes, VINS-Mono style: mid-point integration of the bias-corrected samples,
-// the 15×15 error-state covariance and the Jacobian of the deltas with respect to the biases (for the first-order
+// the 15×15 error-state covariance (the sensor's noise and the mid-point rule's own error, which coarse samples of
+// a moving vehicle make large) and the Jacobian of the deltas with respect to the biases (for the first-order
 // correction in the factor), plus re-integration when the bias estimate has moved too far from the point the
 // deltas were linearized at. Error-state order: [δp, δθ, δv, δb_a, δb_g].
 #include <Eigen/Core>
@@ -68,6 +69,8 @@ class Preintegration {
   std::vector<Step> steps_;
   // Running state
   Eigen::Vector3d acc_prev_, gyr_prev_;
+  Eigen::Vector3d acc_before_, gyr_before_;  // the sample before acc_prev_, dt_before_ earlier (0: none yet)
+  double dt_before_ = 0;
   double sum_dt_ = 0;
   Eigen::Vector3d delta_p_, delta_v_;
   Eigen::Quaterniond delta_q_;

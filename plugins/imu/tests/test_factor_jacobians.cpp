@@ -131,9 +131,10 @@ TEST(ImuPreintegrationFactor, ResidualIsZeroOnTheStateThePreintegrationPredicts)
   Eigen::Matrix<double, 15, 1> r;
   ASSERT_TRUE(f.Evaluate(ptrs.data(), r.data(), nullptr));
   EXPECT_LT(r.norm(), 1e-6);
-  // And a 1 mm position error on j shows up whitened (positive definite information).
+  // And a 1 cm position error on j shows up whitened (positive definite information). Samples this random are
+  // motion the 200 Hz rule cannot follow as well as noise, so the covariance holds more than the sensor's share.
   std::vector<std::vector<double>> moved = values;
-  moved[6][0] += 1e-3;
+  moved[6][0] += 1e-2;
   std::vector<const double*> mp;
   for (const auto& v : moved) mp.push_back(v.data());
   ASSERT_TRUE(f.Evaluate(mp.data(), r.data(), nullptr));
