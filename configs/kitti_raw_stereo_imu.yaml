@@ -5,5 +5,8 @@
 include: sim_stereo_imu.yaml
 
 plugins:
-  stereo:
-    keyframe_interval: 0.5  # s: KITTI raw drives are short; the IMU initializes over 10 keyframes, here within 5 s
+  imu:
+    # KITTI raw drives are short (drive_0013: 6 s): the IMU initializes over 4 keyframes (3 s of motion at the
+    # stereo's 1 s keyframes) rather than 10. Denser keyframes, to reach 10 sooner, cost the stereo more than the
+    # IMU gives (docs/benchmarks.md, issue 11).
+    init_keyframes: 4

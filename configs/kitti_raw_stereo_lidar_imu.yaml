@@ -4,6 +4,8 @@
 include: kitti_raw_stereo_imu.yaml
 
 plugins:
+  stereo:
+    keyframe_interval: 0.5     # s: with the lidar, denser keyframes pay (docs/benchmarks.md, issue 11)
   lidar:
     channels: {lidar: velodyne, idle_clock: stereo}
     create_keyframes: when_idle

@@ -89,8 +89,10 @@ case "$case" in
     need "$drive/image_00"
     "${score[@]}" --config "$src/configs/kitti_raw_stereo.yaml" --dataset "$drive" --out "$work/0013_stereo" \
       --check 'ate_rmse_m<=0.5' --check 'endpoint_drift_pct<=3.5' --check 'frames==60'
+    # Stereo + IMU at the stereo's keyframe rate, the IMU initialized after 3 s: 0.32-0.35 m over solver
+    # tolerances, as stereo alone (at 0.5 s keyframes, to initialize the IMU sooner, both were 0.42-0.44 m).
     "${score[@]}" --config "$src/configs/kitti_raw_stereo_imu.yaml" --dataset "$drive" --out "$work/0013_stereo_imu" \
-      --check 'ate_rmse_m<=0.5' --check 'endpoint_drift_pct<=3.5' --check 'frames==60' \
+      --check 'ate_rmse_m<=0.4' --check 'endpoint_drift_pct<=3.5' --check 'frames==60' \
       --check 'counter:imu.initialized>=1'
     ;;
   kitti_odometry_0013)
