@@ -26,6 +26,7 @@ add_executable(lvio_core_tests
   test_transactions.cpp
   test_param_table.cpp
   test_pose_history.cpp
+  test_world_directions.cpp
   test_stream_monitor.cpp
   test_system.cpp
   test_trajectory_io.cpp

@@ -119,7 +119,15 @@ void FactorGraph::correct_keyframes(const std::map<KeyframeId, Eigen::Isometry3d
     s.velocity = C.linear() * s.velocity;
     e.values = pack_state(s);
   }
-  impl_->move_priors(corrections);
+  // A window that moved takes its world directions along (the IMU's gravity), or its inertial factors would see
+  // the rotation; one held in place (Hold) leaves them.
+  std::optional<Eigen::Matrix3d> world_rotation;
+  if (newer) world_rotation = newer->linear();
+  if (world_rotation)
+    for (auto& [id, v] : impl_->variables)
+      if (v.frame == WorldFrame::Direction)
+        Eigen::Map<Eigen::Vector3d>(v.values.data()) = *world_rotation * Eigen::Vector3d(v.values.data());
+  impl_->move_priors(corrections, world_rotation);
 }
 
 std::optional<std::vector<double>> FactorGraph::variable_value(VariableId id) const {

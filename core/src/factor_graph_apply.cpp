@@ -48,6 +48,9 @@ void validate(const FactorGraph::Impl& g, const Transaction& tx) {
     if (v.values.empty()) throw std::invalid_argument("variable '" + v.label + "' has no values");
     if (v.manifold && v.manifold->AmbientSize() != static_cast<int>(v.values.size()))
       throw std::invalid_argument("variable '" + v.label + "': manifold size does not match its values");
+    if (v.frame == WorldFrame::Direction && v.values.size() != 3)
+      throw std::invalid_argument("variable '" + v.label + "': a world direction has 3 values, not " +
+                                  std::to_string(v.values.size()));
   }
   for (const KeyframeState& s : tx.keyframe_states())
     if (!after.has_keyframe(s.id))
@@ -92,7 +95,7 @@ void FactorGraph::apply(const Transaction& tx) {
     if (g.keyframes.empty() && g.first_keyframe == 0) g.first_keyframe = s.id;
     g.keyframes.emplace(s.id, Impl::KeyframeEntry{s, pack_state(s), {}});
   }
-  for (const auto& v : tx.variables()) g.variables.emplace(v.id, Impl::VariableEntry{v.label, v.values, v.manifold, false});
+  for (const auto& v : tx.variables()) g.variables.emplace(v.id, Impl::VariableEntry{v.label, v.values, v.manifold, false, v.frame});
   for (const KeyframeState& s : tx.keyframe_states()) g.set_keyframe_state(s);
   for (const auto& v : tx.variable_values()) g.set_variable_value(v.id, v.values);
   for (const auto& c : tx.constant_flags()) g.set_constant(c.ref, c.constant);

@@ -57,6 +57,7 @@ struct FactorGraph::Impl {
     std::vector<double> values;
     std::shared_ptr<ceres::Manifold> manifold;
     bool constant = false;
+    WorldFrame frame = WorldFrame::None;
   };
   struct FactorEntry {
     std::string family;
@@ -193,8 +194,10 @@ struct FactorGraph::Impl {
   bool held_constant(const VariableRef& r, bool anchor_first) const;
   // A plugin that sets a block's value (re-initialization) discards the priors on it: they hold the old one.
   void drop_priors_touching(const VariableRef& r);
-  // Keyframes moved rigidly by a global correction take their priors along.
-  void move_priors(const std::map<KeyframeId, Eigen::Isometry3d>& corrections);
+  // Keyframes moved rigidly by a global correction take their priors along, and so do world directions turned by
+  // `world_rotation` (the window's, when it moved).
+  void move_priors(const std::map<KeyframeId, Eigen::Isometry3d>& corrections,
+                   const std::optional<Eigen::Matrix3d>& world_rotation);
 };
 
 }  // namespace lvio

@@ -16,9 +16,9 @@ KeyframeId Transaction::add_keyframe(const KeyframeState& initial) {
 }
 
 VariableId Transaction::add_variable(std::string label, std::vector<double> initial,
-                                     std::shared_ptr<ceres::Manifold> manifold) {
+                                     std::shared_ptr<ceres::Manifold> manifold, WorldFrame frame) {
   const VariableId id = ids_->variable++;
-  variables_.push_back({id, std::move(label), std::move(initial), std::move(manifold)});
+  variables_.push_back({id, std::move(label), std::move(initial), std::move(manifold), frame});
   return id;
 }
 

@@ -5,6 +5,7 @@
 // never reaches back into the past. Factors of families that do not marginalize (landmark observations) stay, with
 // the leaving keyframe held fixed, as in graph.old_keyframes: fix.
 #include <Eigen/Geometry>
+#include <Eigen/QR>
 
 #include "factor_graph_impl.hpp"
 #include "lvio/marginalization.hpp"
@@ -154,8 +155,10 @@ void FactorGraph::Impl::drop_priors_touching(const VariableRef& r) {
 
 // A keyframe moved by T ↦ C·T keeps its prior if the prior moves with it: its linearization point moves by C, and
 // the columns of its world-frame rotation, position and velocity tangents turn by R_C⁻¹, so r(C·x) is what r(x)
-// was.
-void FactorGraph::Impl::move_priors(const std::map<KeyframeId, Eigen::Isometry3d>& corrections) {
+// was. A world direction d ↦ R·d does the same in its manifold's tangent: a step δ at d0 is the step M·δ at R·d0,
+// with M = P(R·d0)⁺·R·P(d0) (P: the manifold's Plus Jacobian at zero), so its columns take M⁻¹.
+void FactorGraph::Impl::move_priors(const std::map<KeyframeId, Eigen::Isometry3d>& corrections,
+                                    const std::optional<Eigen::Matrix3d>& world_rotation) {
   for (FactorId id : priors) {
     FactorEntry& f = factors.at(id);
     const auto& old = static_cast<const MarginalPrior&>(*f.cost);
@@ -178,6 +181,19 @@ void FactorGraph::Impl::move_priors(const std::map<KeyframeId, Eigen::Isometry3d
           if (r.block == StateBlock::Position) v += c->second.translation();
         }
         J.middleCols<3>(col) = J.middleCols<3>(col) * R.transpose();
+      } else if (world_rotation && r.kind == VariableRef::Kind::Variable && variables.count(r.id) &&
+                 variables.at(r.id).frame == WorldFrame::Direction) {
+        const Eigen::Vector3d d0(k.x0.data()), d1 = *world_rotation * d0;
+        Eigen::MatrixXd M = *world_rotation;
+        if (k.manifold) {
+          Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> P0(3, k.tangent_size),
+              P1(3, k.tangent_size);
+          k.manifold->PlusJacobian(d0.data(), P0.data());
+          k.manifold->PlusJacobian(d1.data(), P1.data());
+          M = P1.completeOrthogonalDecomposition().pseudoInverse() * *world_rotation * P0;
+        }
+        J.middleCols(col, k.tangent_size) = J.middleCols(col, k.tangent_size) * M.inverse();
+        Eigen::Map<Eigen::Vector3d>(k.x0.data()) = d1;
       }
       col += k.tangent_size;
       kept.push_back(std::move(k));

@@ -24,4 +24,10 @@ struct VariableRef {
   bool operator==(const VariableRef& o) const { return kind == o.kind && id == o.id && block == o.block; }
 };
 
+// What a global correction that moves the window rigidly (T_new = C·T_old, WindowMotion::Follow) does to a plugin
+// variable. None: nothing, for what is relative to keyframes (a landmark's inverse depth) or not geometric.
+// Direction: a unit 3-vector in the world frame (the IMU's gravity) turns with C's rotation, so that the factors
+// between it and the window's states keep their residuals.
+enum class WorldFrame { None, Direction };
+
 }  // namespace lvio

@@ -34,10 +34,9 @@ struct OptimizationEvent {
 // How a global solve treats the local window. Hold: the window's estimate stands and the past bends onto it (GPS,
 // whose fixes the window already fuses). Follow: the window is free in the solve and then moves rigidly with its
 // newest keyframe's solution, its landmarks and maps with it (a loop closing on the current place corrects the
-// window's drift too). A rigid move leaves the residual of every factor between window states as it was; factors
-// on world-frame variables (the IMU's gravity direction) see its rotation, so with an IMU a loop should correct
-// position and yaw only, as VINS-Mono's 4-DoF loop closure does. Follow applies only once keyframes have left the
-// window; until then it waits for a later solve.
+// window's drift too). A rigid move leaves the residual of every factor between window states as it was, and so
+// between them and the world directions that turn with it (WorldFrame::Direction: the IMU's gravity). Follow
+// applies only once keyframes have left the window; until then it waits for a later solve.
 enum class WindowMotion { Hold, Follow };
 
 // The body pose T_world_body at a stamp, as one plugin (the IMU, once initialized) can predict it for others.

@@ -17,7 +17,7 @@
 namespace lvio {
 
 // 5: request_global_optimization(WindowMotion).
-inline constexpr std::uint32_t kAbiVersion = 6;
+inline constexpr std::uint32_t kAbiVersion = 7;
 
 enum class PluginKind : std::uint32_t { Plugin = 1, Source = 2 };
 const char* plugin_kind_name(PluginKind k);

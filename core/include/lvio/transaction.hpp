@@ -39,6 +39,7 @@ class Transaction {
     std::string label;
     std::vector<double> values;
     std::shared_ptr<ceres::Manifold> manifold;  // null: Euclidean
+    WorldFrame frame = WorldFrame::None;
   };
   struct NewFactor {
     FactorId id = 0;
@@ -60,7 +61,7 @@ class Transaction {
   // The state's id field is ignored: the keyframe gets the returned id.
   KeyframeId add_keyframe(const KeyframeState& initial);
   VariableId add_variable(std::string label, std::vector<double> initial,
-                          std::shared_ptr<ceres::Manifold> manifold = nullptr);
+                          std::shared_ptr<ceres::Manifold> manifold = nullptr, WorldFrame frame = WorldFrame::None);
   FactorId add_factor(std::string family, std::shared_ptr<ceres::CostFunction> cost, std::vector<VariableRef> refs);
   void set_keyframe_state(const KeyframeState& state);  // state.id selects the keyframe
   void set_variable_value(VariableId id, std::vector<double> values);

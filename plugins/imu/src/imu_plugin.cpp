@@ -299,7 +299,7 @@ class ImuPlugin final : public Plugin {
     const Eigen::Vector3d dir = r.gravity.normalized();
     if (!gravity_) {
       gravity_ = tx.add_variable("imu.gravity_direction", {dir.x(), dir.y(), dir.z()},
-                                 std::make_shared<ceres::SphereManifold<3>>());
+                                 std::make_shared<ceres::SphereManifold<3>>(), WorldFrame::Direction);
     } else {
       tx.set_variable_value(*gravity_, {dir.x(), dir.y(), dir.z()});
     }
