@@ -84,7 +84,8 @@ SolveReport FactorGraph::solve_local() {
     std::vector<FactorId> window_ids;
     for (KeyframeId k : free) {
       auto owner = impl_->factors_of.find({VariableRef::Kind::Keyframe, k});
-      if (owner != impl_->factors_of.end()) window_ids.insert(window_ids.end(), owner->second.begin(), owner->second.end());
+      if (owner != impl_->factors_of.end())
+        window_ids.insert(window_ids.end(), owner->second.begin(), owner->second.end());
     }
     std::sort(window_ids.begin(), window_ids.end());
     window_ids.erase(std::unique(window_ids.begin(), window_ids.end()), window_ids.end());
@@ -186,8 +187,8 @@ SolveReport FactorGraph::solve_local() {
     if (b.constant) problem.SetParameterBlockConstant(b.data);
   }
   const auto losses = family_losses(families);
-  std::vector<double*> params;          // every residual's parameter blocks, flat
-  std::vector<std::size_t> params_at;   // residual i's start at params_at[i]
+  std::vector<double*> params;         // every residual's parameter blocks, flat
+  std::vector<std::size_t> params_at;  // residual i's start at params_at[i]
   params_at.reserve(residuals.size());
   for (const Residual& res : residuals) {
     params_at.push_back(params.size());
@@ -217,10 +218,11 @@ SolveReport FactorGraph::solve_local() {
   std::vector<std::vector<std::size_t>> groups;
   for (std::size_t k = 0; k < order.size(); ++k) {
     const std::size_t i = order[k];
-    const bool same = k > 0 && family_of[i] == family_of[order[k - 1]] &&
-                      std::equal(params.begin() + params_at[i], params.begin() + params_at[i] + residuals[i].refs.size(),
-                                 params.begin() + params_at[order[k - 1]],
-                                 params.begin() + params_at[order[k - 1]] + residuals[order[k - 1]].refs.size());
+    const bool same =
+        k > 0 && family_of[i] == family_of[order[k - 1]] &&
+        std::equal(params.begin() + params_at[i], params.begin() + params_at[i] + residuals[i].refs.size(),
+                   params.begin() + params_at[order[k - 1]],
+                   params.begin() + params_at[order[k - 1]] + residuals[order[k - 1]].refs.size());
     if (!same) groups.emplace_back();
     groups.back().push_back(i);
   }

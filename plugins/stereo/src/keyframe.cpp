@@ -26,7 +26,7 @@ KeyframeState StereoOdometry::initial_state(Timestamp stamp, const Eigen::Isomet
 }
 
 StereoOdometry::MapMatches StereoOdometry::refind(const Features& f, const Eigen::Isometry3d& T_world_body,
-                                                 double radius) {
+                                                  double radius) {
   ScopedTimer t(ctx_.diagnostics(), "refind");
   std::unordered_set<LandmarkId> tracked;
   for (const Track& tr : tracks_) tracked.insert(tr.landmark);
@@ -82,7 +82,8 @@ void StereoOdometry::observe(Landmark& l, KeyframeId kf, const cv::Point2f& pixe
                              const std::optional<StereoMatch>& stereo, Transaction& tx) {
   if (l.variable == 0) {
     l.variable = tx.add_variable("stereo.inverse_depth", {l.inverse_depth});
-    l.observations.push_back({l.host, tx.add_factor("visual", l.host_factor, {VariableRef::variable(l.variable)}), true});
+    l.observations.push_back(
+        {l.host, tx.add_factor("visual", l.host_factor, {VariableRef::variable(l.variable)}), true});
   }
   const std::vector<VariableRef> refs = {
       VariableRef::keyframe(l.host, StateBlock::Rotation), VariableRef::keyframe(l.host, StateBlock::Position),
@@ -93,8 +94,8 @@ void StereoOdometry::observe(Landmark& l, KeyframeId kf, const cv::Point2f& pixe
                                                    rig_.T_body_left, o_.sigma_px);
   l.observations.push_back({kf, tx.add_factor("visual", left, refs), false});
   if (stereo && o_.right_factors) {
-    auto right = std::make_shared<ReprojectionFactor>(l.bearing, stereo->right_pixel, rig_.right.k(),
-                                                      rig_.T_body_left, rig_.T_body_right(), o_.sigma_px);
+    auto right = std::make_shared<ReprojectionFactor>(l.bearing, stereo->right_pixel, rig_.right.k(), rig_.T_body_left,
+                                                      rig_.T_body_right(), o_.sigma_px);
     l.observations.push_back({kf, tx.add_factor("visual", right, refs), false});
   }
   l.last_keyframe = kf;
