@@ -119,10 +119,11 @@ void FactorGraph::correct_keyframes(const std::map<KeyframeId, Eigen::Isometry3d
     s.velocity = C.linear() * s.velocity;
     e.values = pack_state(s);
   }
-  // A window that moved takes its world directions along (the IMU's gravity), or its inertial factors would see
-  // the rotation; one held in place (Hold) leaves them.
+  // Keyframes after the newest corrected one moved rigidly: their world directions (the IMU's gravity) turn with
+  // them, or their inertial factors would see the rotation. A window held in place (Hold) leaves them.
   std::optional<Eigen::Matrix3d> world_rotation;
-  if (newer) world_rotation = newer->linear();
+  if (impl_->keyframes.upper_bound(newest) != impl_->keyframes.end() && rigid.linear() != Eigen::Matrix3d::Identity())
+    world_rotation = rigid.linear();
   if (world_rotation)
     for (auto& [id, v] : impl_->variables)
       if (v.frame == WorldFrame::Direction)

@@ -149,7 +149,8 @@ class FactorGraph {
 
   // A global correction: the given keyframes take the given poses (their velocities turn with them), and every
   // newer keyframe moves rigidly, by `newer` (T_new = newer·T_old) if given, else as the newest of them did, so
-  // the window follows without a jump. With nothing in `corrected`, `newer` moves every keyframe.
+  // the window follows without a jump; world directions (WorldFrame::Direction) turn with that rigid move. With
+  // nothing in `corrected`, `newer` moves every keyframe.
   void correct_keyframes(const std::map<KeyframeId, Eigen::Isometry3d>& corrected,
                          const std::optional<Eigen::Isometry3d>& newer = std::nullopt);
 
