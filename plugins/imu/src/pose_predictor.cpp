@@ -35,13 +35,14 @@ std::optional<Eigen::Isometry3d> PosePredictor::predict(Timestamp t) const {
     while (b->stamp > t) ++b;  // the oldest is at or before t
     base = b->id;
     base_stamp = b->stamp;
-    // From the last sample at or before the base to the last one at or before t. Later samples are left out:
-    // whether this plugin has them yet depends on how far it has got (a threaded IMU usually runs ahead of its
-    // caller, a deterministic one never does), and a prediction must not.
+    // From the last sample at or before the base to the last one before t. Samples at or after t are left out:
+    // which of them this plugin has depends on how far it has got (in a threaded run, usually ahead of its caller;
+    // in a deterministic one, never the sample at t itself, dispatched after the caller's measurement at t), and
+    // a prediction must not.
     auto first = samples_.begin();
     while (std::next(first) != samples_.end() && std::next(first)->t <= base_stamp) ++first;
     auto last = first;
-    while (std::next(last) != samples_.end() && std::next(last)->t <= t) ++last;
+    while (std::next(last) != samples_.end() && std::next(last)->t < t) ++last;
     samples.assign(first, std::next(last));
   }
   const auto kf = graph_.keyframe(base);

@@ -43,11 +43,11 @@ TEST(PosePredictor, PredictsFromTheNewestBaseAtOrBeforeTheStamp) {
   EXPECT_FALSE(predictor.predict(from_seconds(0.45)));  // further than max_extrapolation past the last sample
 }
 
-// A prediction for t uses the samples up to t only, however many more the predictor already has: a threaded
-// caller must get what a deterministic one, whose later samples come later, gets (the threaded lidar + IMU run on
-// the simulator differed from the deterministic one until it did). The motion turns and accelerates, so a later
-// sample would change the answer.
-TEST(PosePredictor, APredictionDoesNotDependOnSamplesAfterItsStamp) {
+// A prediction for t uses the samples before t only, however many more the predictor already has: a threaded
+// caller must get what a deterministic one, whose samples at and after t come later, gets (the threaded lidar +
+// IMU run on the simulator differed from the deterministic one until it did). The motion turns and accelerates,
+// so a later sample would change the answer.
+TEST(PosePredictor, APredictionDoesNotDependOnSamplesAtOrAfterItsStamp) {
   FactorGraph graph;
   Transaction tx = graph.transaction();
   const VariableId down = tx.add_variable("gravity", {0, 0, -1});
@@ -66,7 +66,7 @@ TEST(PosePredictor, APredictionDoesNotDependOnSamplesAfterItsStamp) {
   for (double t : {0.1, 0.155, 0.2}) {
     PosePredictor fresh(graph, down, kG, from_seconds(0.05));
     fresh.rebase(base, 0);
-    for (int i = 0; 0.01 * i <= t + 1e-9; ++i) fresh.add_sample(sample(i));  // only the samples up to t
+    for (int i = 0; 0.01 * i < t - 1e-9; ++i) fresh.add_sample(sample(i));  // only the samples before t
     const auto a = ahead.predict(from_seconds(t)), b = fresh.predict(from_seconds(t));
     ASSERT_TRUE(a && b) << "t = " << t;
     EXPECT_EQ(a->matrix(), b->matrix()) << "t = " << t;

@@ -71,15 +71,13 @@ void KittiRawSource::configure(SourceContext& ctx, const Params& params) {
   auto add = [&](const Frames& f, Kind kind) {
     for (std::size_t i = 0; i < f.size(); ++i) events_.push_back({f.stamp[i], kind, i});
   };
-  // At equal stamps the IMU sample goes first: a pose predicted for a frame or sweep at t uses the samples up to t,
-  // and in stamp order they are then in before it, as a threaded run's predictor waits for them to be.
-  if (drive_.oxts) add(drive_.oxts->frames, Kind::Imu);
   if (drive_.stereo) add(drive_.stereo->left, Kind::Stereo);
   if (drive_.velodyne) add(drive_.velodyne->frames, Kind::Velodyne);
   const std::string gps_from = params.get_string("gps_from");
   if (gps_from == "receiver" && !drive_.gnss)
     throw sensors::DatasetError(path + "/gps: no GPS receiver stream (gps/timestamps.txt and gps/data/) for gps_from: receiver");
   use_receiver_ = drive_.gnss && gps_from != "oxts";
+  if (drive_.oxts) add(drive_.oxts->frames, Kind::Imu);
   if (use_receiver_) {
     add(drive_.gnss->frames, Kind::Gps);
   } else if (drive_.oxts) {
