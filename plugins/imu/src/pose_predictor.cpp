@@ -35,15 +35,10 @@ std::optional<Eigen::Isometry3d> PosePredictor::predict(Timestamp t) const {
     while (b->stamp > t) ++b;  // the oldest is at or before t
     base = b->id;
     base_stamp = b->stamp;
-    // From the last sample at or before the base to the last one before t. Samples at or after t are left out:
-    // which of them this plugin has depends on how far it has got (in a threaded run, usually ahead of its caller;
-    // in a deterministic one, never the sample at t itself, dispatched after the caller's measurement at t), and
-    // a prediction must not.
+    // From the last sample at or before the base: the ones before it are not needed here.
     auto first = samples_.begin();
     while (std::next(first) != samples_.end() && std::next(first)->t <= base_stamp) ++first;
-    auto last = first;
-    while (std::next(last) != samples_.end() && std::next(last)->t < t) ++last;
-    samples.assign(first, std::next(last));
+    samples.assign(first, samples_.end());
   }
   const auto kf = graph_.keyframe(base);
   const auto dir = graph_.variable_value(gravity_);

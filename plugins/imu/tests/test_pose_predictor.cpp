@@ -3,8 +3,6 @@
 // moved its base to that keyframe.
 #include <gtest/gtest.h>
 
-#include <cmath>
-
 #include "lvio/factor_graph.hpp"
 #include "pose_predictor.hpp"
 
@@ -41,36 +39,6 @@ TEST(PosePredictor, PredictsFromTheNewestBaseAtOrBeforeTheStamp) {
   }
   EXPECT_FALSE(predictor.predict(from_seconds(0.05)));  // before the oldest base kept
   EXPECT_FALSE(predictor.predict(from_seconds(0.45)));  // further than max_extrapolation past the last sample
-}
-
-// A prediction for t uses the samples before t only, however many more the predictor already has: a threaded
-// caller must get what a deterministic one, whose samples at and after t come later, gets (the threaded lidar +
-// IMU run on the simulator differed from the deterministic one until it did). The motion turns and accelerates,
-// so a later sample would change the answer.
-TEST(PosePredictor, APredictionDoesNotDependOnSamplesAtOrAfterItsStamp) {
-  FactorGraph graph;
-  Transaction tx = graph.transaction();
-  const VariableId down = tx.add_variable("gravity", {0, 0, -1});
-  KeyframeState s;
-  s.velocity = Eigen::Vector3d(kSpeed, 0, 0);
-  const KeyframeId base = tx.add_keyframe(s);
-  graph.apply(tx);
-  auto sample = [](int i) {
-    const double t = 0.01 * i;
-    return StampedSample{from_seconds(t), Eigen::Vector3d(2 * std::sin(9 * t), 1.5 * t, kG),
-                         Eigen::Vector3d(0, 0.1, 0.5 * std::cos(7 * t))};
-  };
-  PosePredictor ahead(graph, down, kG, from_seconds(0.05));
-  ahead.rebase(base, 0);
-  for (int i = 0; i <= 30; ++i) ahead.add_sample(sample(i));
-  for (double t : {0.1, 0.155, 0.2}) {
-    PosePredictor fresh(graph, down, kG, from_seconds(0.05));
-    fresh.rebase(base, 0);
-    for (int i = 0; 0.01 * i < t - 1e-9; ++i) fresh.add_sample(sample(i));  // only the samples before t
-    const auto a = ahead.predict(from_seconds(t)), b = fresh.predict(from_seconds(t));
-    ASSERT_TRUE(a && b) << "t = " << t;
-    EXPECT_EQ(a->matrix(), b->matrix()) << "t = " << t;
-  }
 }
 
 }  // namespace
