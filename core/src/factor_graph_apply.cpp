@@ -95,7 +95,8 @@ void FactorGraph::apply(const Transaction& tx) {
     if (g.keyframes.empty() && g.first_keyframe == 0) g.first_keyframe = s.id;
     g.keyframes.emplace(s.id, Impl::KeyframeEntry{s, pack_state(s), {}});
   }
-  for (const auto& v : tx.variables()) g.variables.emplace(v.id, Impl::VariableEntry{v.label, v.values, v.manifold, false, v.frame});
+  for (const auto& v : tx.variables())
+    g.variables.emplace(v.id, Impl::VariableEntry{v.label, v.values, v.manifold, false, v.frame});
   for (const KeyframeState& s : tx.keyframe_states()) g.set_keyframe_state(s);
   for (const auto& v : tx.variable_values()) g.set_variable_value(v.id, v.values);
   for (const auto& c : tx.constant_flags()) g.set_constant(c.ref, c.constant);
