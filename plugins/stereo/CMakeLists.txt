@@ -5,6 +5,8 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc video features2d calib3d)
 add_library(lvio_stereo_frontend STATIC
   src/camera_model.cpp
   src/reprojection_factor.cpp
+  src/depth_prior_factor.cpp
+  src/lidar_depth.cpp
   src/klt_tracker.cpp
   src/feature_extractor.cpp
   src/stereo_matcher.cpp
@@ -27,6 +29,7 @@ target_link_libraries(lvio_stereo PRIVATE lvio_stereo_frontend)
 if(LVIO_BUILD_TESTS)
   add_executable(test_stereo
     tests/test_reprojection_factor.cpp
+    tests/test_lidar_depth.cpp
     tests/test_camera_model.cpp
     tests/test_feature_grid.cpp
     tests/test_euroc_moving.cpp

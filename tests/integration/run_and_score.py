@@ -5,7 +5,7 @@
                      --check 'ate_rmse_m<=0.5' --check 'endpoint_drift_pct<=1' ...
 
 Figures: ate_rmse_m (se3-aligned), endpoint_drift_pct (final position error relative to the first pose, over the
-ground-truth path length), kitti_t_pct and kitti_r_deg_per_m (devkit, 100..800 m), rpe_rot_deg, frames, predicted_frames (frames the pose predictor stood in for), realtime, baseline_ate_rmse_m and
+ground-truth path length), displacement_ratio (first-to-last distance, estimate over ground truth), kitti_t_pct and kitti_r_deg_per_m (devkit, 100..800 m), rpe_rot_deg, frames, predicted_frames (frames the pose predictor stood in for), realtime, baseline_ate_rmse_m and
 baseline_kitti_t_pct (--baseline: another run scored the same way; a bound may name a figure),
 and any module counter as counter:MODULE.NAME (0 when the module never counted it), and the number of a module's
 degradation episodes of one kind as episodes:MODULE.KIND. All are printed on one line
@@ -28,14 +28,23 @@ def read_tum(path):
     return np.array(rows)
 
 
+def common_stamps(gt, est):
+    """The rows of both at the stamps both have, so a late start or early end of the estimate does not count."""
+    common = np.intersect1d(np.round(gt[:, 0], 6), np.round(est[:, 0], 6))
+    return gt[np.isin(np.round(gt[:, 0], 6), common)], est[np.isin(np.round(est[:, 0], 6), common)]
+
+
+def displacement_ratio(gt, est):
+    """Straight-line distance from the first to the last position, estimate over ground truth: the scale error."""
+    g, e = common_stamps(gt, est)
+    return np.linalg.norm(e[-1, 1:4] - e[0, 1:4]) / np.linalg.norm(g[-1, 1:4] - g[0, 1:4])
+
+
 def endpoint_drift_pct(gt, est):
     """Final position of each trajectory in the frame of its own first pose; the difference over the GT length."""
     def rel_end(t):
         return quat_to_rot(t[0, 4:8]).T @ (t[-1, 1:4] - t[0, 1:4])
-    # Use only the stamps both have, so a late start or early end of the estimate does not count as drift.
-    common = np.intersect1d(np.round(gt[:, 0], 6), np.round(est[:, 0], 6))
-    g = gt[np.isin(np.round(gt[:, 0], 6), common)]
-    e = est[np.isin(np.round(est[:, 0], 6), common)]
+    g, e = common_stamps(gt, est)
     length = np.sum(np.linalg.norm(np.diff(g[:, 1:4], axis=0), axis=1))
     return 100.0 * np.linalg.norm(rel_end(g) - rel_end(e)) / length
 
@@ -109,6 +118,7 @@ def main():
         "ate_rmse_m": ev["ape"]["translation_m"]["rmse"],
         "rpe_rot_deg": ev["rpe"]["rotation_deg"]["rmse"],
         "endpoint_drift_pct": endpoint_drift_pct(read_tum(gt), read_tum(f"{a.out}/trajectory.tum")),
+        "displacement_ratio": displacement_ratio(read_tum(gt), read_tum(f"{a.out}/trajectory.tum")),
         "frames": summary["frames"],
         "predicted_frames": summary["predicted_frames"],
         "keyframes": summary["keyframes"],

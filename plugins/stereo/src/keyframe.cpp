@@ -61,8 +61,31 @@ StereoOdometry::MapMatches StereoOdometry::refind(const Features& f, const Eigen
   return out;
 }
 
+std::optional<SweepDepth> StereoOdometry::sweep_depth(Timestamp stamp, const Eigen::Isometry3d& T_world_body) const {
+  // One sweep of a 10 Hz lidar: a farther sweep is not this image's.
+  constexpr double kSweepPeriod = 0.1;  // s
+  // The motion during the sweep is the last frame-to-frame motion; one older than this says little about it.
+  constexpr double kMaxMotionSpan = 0.3;  // s
+  const SweepBuffer::Sweep* sweep = sweeps_ ? sweeps_->nearest(stamp, kSweepPeriod) : nullptr;
+  if (!sweep) return std::nullopt;
+  const double exposure = o_.exposure == OdometryOptions::Exposure::LidarTrigger ? 0.0 : to_seconds(stamp - sweep->stamp);
+  Eigen::Isometry3d delta = Eigen::Isometry3d::Identity();
+  double span = 1;
+  if (!history_.empty()) {
+    const StampedPose last = history_.last();
+    const double dt = to_seconds(stamp - last.stamp);
+    if (dt > 0 && dt <= kMaxMotionSpan) {
+      delta = last.pose.inverse() * T_world_body;
+      span = dt;
+    }
+  }
+  return SweepDepth(*sweep, exposure, [delta, span](double dt) { return scaled_motion(delta, dt / span); }, rig_.left,
+                    rig_.T_body_left, o_.lidar);
+}
+
 std::vector<StereoOdometry::NewPoint> StereoOdometry::new_points(const Features& f, const std::vector<bool>& used,
-                                                                 const Pyramid& left_pyr, const Pyramid& right_pyr) {
+                                                                 const Pyramid& left_pyr, const Pyramid& right_pyr,
+                                                                 const SweepDepth* lidar) {
   ScopedTimer t(ctx_.diagnostics(), "triangulate");
   std::vector<cv::Point2f> pixels;
   std::vector<std::size_t> index;
@@ -73,8 +96,13 @@ std::vector<StereoOdometry::NewPoint> StereoOdometry::new_points(const Features&
   }
   const auto matches = stereo_.match(left_pyr, right_pyr, pixels);
   std::vector<NewPoint> out;
-  for (std::size_t i = 0; i < matches.size(); ++i)
-    if (matches[i]) out.push_back({pixels[i], *matches[i], f.descriptors.row(static_cast<int>(index[i])).clone()});
+  for (std::size_t i = 0; i < matches.size(); ++i) {
+    if (!matches[i]) continue;
+    out.push_back({pixels[i], *matches[i], f.descriptors.row(static_cast<int>(index[i])).clone(), std::nullopt});
+    if (lidar)
+      out.back().lidar = lidar->at_stereo({pixels[i].x, pixels[i].y}, matches[i]->left_normalized, matches[i]->depth,
+                                          rig_.left.k().fx * rig_.baseline());
+  }
   return out;
 }
 
@@ -84,6 +112,7 @@ void StereoOdometry::observe(Landmark& l, KeyframeId kf, const cv::Point2f& pixe
     l.variable = tx.add_variable("stereo.inverse_depth", {l.inverse_depth});
     l.observations.push_back(
         {l.host, tx.add_factor("visual", l.host_factor, {VariableRef::variable(l.variable)}), true});
+    if (l.depth_prior) l.depth_factor = tx.add_factor("lidar_depth", l.depth_prior, {VariableRef::variable(l.variable)});
   }
   const std::vector<VariableRef> refs = {
       VariableRef::keyframe(l.host, StateBlock::Rotation), VariableRef::keyframe(l.host, StateBlock::Position),
@@ -110,6 +139,15 @@ void StereoOdometry::add_landmark(KeyframeId kf, const Eigen::Isometry3d& T_worl
                                                      rig_.T_left_right.inverse(), o_.sigma_px);
   // Until a second keyframe sees it, the frames track against this depth: the one its first solve will give.
   l.inverse_depth = best_fit_inverse_depth(*l.host_factor, 1.0 / p.match.depth);
+  if (p.lidar) {
+    // Both depths, each weighted by its information: the host stereo factor's, linearized at its best fit.
+    l.depth_prior = std::make_shared<InverseDepthPriorFactor>(p.lidar->depth, p.lidar->sigma);
+    const double info_stereo = host_information(*l.host_factor, l.inverse_depth);
+    const double info_lidar = 1.0 / (l.depth_prior->sigma() * l.depth_prior->sigma());
+    l.inverse_depth = (info_stereo * l.inverse_depth + info_lidar * l.depth_prior->inverse_depth()) /
+                      (info_stereo + info_lidar);
+    ctx_.diagnostics().count("lidar_depths");
+  }
   l.world = LandmarkMap::world_point(l, T_world_body, rig_.T_body_left);
   l.descriptor = p.descriptor;
   l.last_keyframe = kf;
@@ -128,6 +166,7 @@ bool StereoOdometry::make_keyframe(Timestamp stamp, Eigen::Isometry3d& T_world_b
   // keyframe exists (relocalization sets its pose, and without enough new points there is no keyframe).
   Features f;
   MapMatches refound;
+  std::optional<SweepDepth> lidar;
   std::vector<NewPoint> fresh;
   auto find_features = [&] {
     {
@@ -147,7 +186,11 @@ bool StereoOdometry::make_keyframe(Timestamp stamp, Eigen::Isometry3d& T_world_b
     ctx_.diagnostics().count("refound", static_cast<std::int64_t>(refound.size()));
     std::vector<bool> used(f.keypoints.size(), false);
     for (const auto& [k, id] : refound) used[k] = true;
-    fresh = new_points(f, used, left_pyr, right_pyr);
+    if (sweeps_) {
+      ScopedTimer tl(ctx_.diagnostics(), "lidar_depth");
+      lidar = sweep_depth(stamp, T_world_body);
+    }
+    fresh = new_points(f, used, left_pyr, right_pyr, lidar ? &*lidar : nullptr);
   };
   if (restart) {
     find_features();

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "lvio/factor_graph.hpp"
+#include "depth_prior_factor.hpp"
 #include "reprojection_factor.hpp"
 
 namespace lvio::stereo {
@@ -27,6 +28,8 @@ struct Landmark {
   // alone it constrains no pose, and a window holds thousands of such landmarks.
   VariableId variable = 0;                             // 0: not in the graph yet
   std::shared_ptr<HostStereoFactor> host_factor;        // its host's right-camera match, added with the variable
+  std::shared_ptr<InverseDepthPriorFactor> depth_prior;  // its lidar depth at the host, if it has one
+  FactorId depth_factor = 0;                              // that factor in the graph, 0 when not (or rejected)
   KeyframeId host = 0;
   Eigen::Vector3d bearing = Eigen::Vector3d::UnitZ();  // (x, y, 1) in the host's left camera, undistorted
   double inverse_depth = 0;                            // 1/m, mirrors the graph variable

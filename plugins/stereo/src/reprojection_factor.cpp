@@ -101,4 +101,11 @@ double best_fit_inverse_depth(const HostStereoFactor& factor, double inverse_dep
   return rho;
 }
 
+double host_information(const HostStereoFactor& factor, double inverse_depth) {
+  double r[2], j[2];
+  double* jacobians[] = {j};
+  const double* parameters[] = {&inverse_depth};
+  return factor.Evaluate(parameters, r, jacobians) ? j[0] * j[0] + j[1] * j[1] : 0.0;
+}
+
 }  // namespace lvio::stereo

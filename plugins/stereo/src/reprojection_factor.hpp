@@ -54,6 +54,9 @@ class HostStereoFactor final : public ceres::SizedCostFunction<2, 1> {
 // The inverse depth at which `factor` is smallest, by Gauss-Newton from `inverse_depth` (a triangulation, which
 // minimizes a distance between rays rather than the factor's pixel error); it stops at the last valid value.
 double best_fit_inverse_depth(const HostStereoFactor& factor, double inverse_depth);
+// The factor's information on the inverse depth at `inverse_depth` (JᵀJ of the whitened residual, 1/(1/m)²); 0
+// where it cannot be evaluated.
+double host_information(const HostStereoFactor& factor, double inverse_depth);
 
 // Whitened pixel residual and its Jacobian with respect to the point in the camera frame.
 bool project_residual(const Eigen::Vector3d& P, const PinholeK& k, const Eigen::Vector2d& measured,

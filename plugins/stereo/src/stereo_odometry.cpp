@@ -10,6 +10,16 @@ namespace lvio::stereo {
 StereoOdometry::StereoOdometry(PluginContext& ctx, const StereoRig& rig, OdometryOptions o)
     : ctx_(ctx), rig_(rig), o_(o), klt_(o.klt), orb_(o.orb), stereo_(rig_, klt_, o.stereo), pnp_(o.pnp) {}
 
+void StereoOdometry::use_lidar(const Eigen::Isometry3d& T_body_lidar) {
+  sweeps_.emplace(rig_.left, rig_.T_body_left, T_body_lidar);
+}
+
+void StereoOdometry::on_scan(Timestamp stamp, const PointCloud& cloud) {
+  if (!sweeps_) return;
+  ScopedTimer t(ctx_.diagnostics(), "sweep");
+  sweeps_->add(stamp, cloud);
+}
+
 Eigen::Isometry3d StereoOdometry::predict(Timestamp stamp, bool* from_predictor) const {
   if (auto p = ctx_.predict_pose(stamp)) {
     *from_predictor = true;

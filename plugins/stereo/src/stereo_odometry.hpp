@@ -10,6 +10,7 @@
 #include "feature_extractor.hpp"
 #include "klt_tracker.hpp"
 #include "landmark_map.hpp"
+#include "lidar_depth.hpp"
 #include "lvio/plugin.hpp"
 #include "lvio/pose_history.hpp"
 #include "pose_verifier.hpp"
@@ -35,6 +36,12 @@ struct OdometryOptions {
   double max_residual_px = 3.0;      // px, observations worse than this after a solve are dropped
   bool right_factors = true;         // right-camera factors at observing keyframes
   int grid_rows = 4, grid_cols = 12;
+  // With a lidar: new landmarks take their depth from the sweep where its returns surround them (lidar_depth.hpp).
+  bool lidar_depth = false;
+  LidarDepthOptions lidar;
+  // When an image was exposed: at its stamp, or at the stamp of the sweep that triggered it (KITTI's cameras fire
+  // as the Velodyne faces forward, and their images are stamped 17 ms later).
+  enum class Exposure { Stamp, LidarTrigger } exposure = Exposure::Stamp;
 };
 
 class StereoOdometry {
@@ -42,6 +49,9 @@ class StereoOdometry {
   StereoOdometry(PluginContext& ctx, const StereoRig& rig, OdometryOptions o);
   void on_frame(Timestamp stamp, const cv::Mat& left, const cv::Mat& right);
   void on_optimized(const GraphSnapshot& solved);
+  // The lidar's sweeps, for lidar_depth; T_body_lidar from the lidar channel's calibration.
+  void use_lidar(const Eigen::Isometry3d& T_body_lidar);
+  void on_scan(Timestamp stamp, const PointCloud& cloud);
 
   // For tests and diagnostics.
   std::size_t tracked() const { return tracks_.size(); }
@@ -58,6 +68,7 @@ class StereoOdometry {
     cv::Point2f pixel;
     StereoMatch match;
     cv::Mat descriptor;
+    std::optional<DepthSample> lidar;
   };
 
   // stereo_odometry.cpp: the per-frame path.
@@ -75,7 +86,9 @@ class StereoOdometry {
   bool make_keyframe(Timestamp stamp, Eigen::Isometry3d& T_world_body, const Pyramid& left_pyr, const cv::Mat& left,
                      const cv::Mat& right, bool restart);
   std::vector<NewPoint> new_points(const Features& f, const std::vector<bool>& used, const Pyramid& left_pyr,
-                                   const Pyramid& right_pyr);
+                                   const Pyramid& right_pyr, const SweepDepth* lidar);
+  // The latest sweep seen from this frame's camera, its returns moved by the motion since the last frame.
+  std::optional<SweepDepth> sweep_depth(Timestamp stamp, const Eigen::Isometry3d& T_world_body) const;
   // Keypoint index -> landmark, for landmarks of the local map that KLT does not track, matched by descriptor within
   // `radius` px of their projection.
   using MapMatches = std::vector<std::pair<std::size_t, LandmarkId>>;
@@ -107,6 +120,7 @@ class StereoOdometry {
   StereoMatcher stereo_;
   PoseVerifier pnp_;
   LandmarkMap map_;
+  std::optional<SweepBuffer> sweeps_;  // lidar_depth
   std::vector<Track> tracks_;
   Pyramid previous_;
   PoseHistory history_;               // the last two reported poses: constant velocity and keyframe velocity

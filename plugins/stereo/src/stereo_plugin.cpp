@@ -81,6 +81,17 @@ const ParamTable<PluginOptions>& table() {
                         "rows of the published feature grid", 1, 256)
           .integer<int>("grid_cols", [](F o) -> int& { return o.odometry.grid_cols; }, "cells",
                         "columns of the published feature grid", 1, 256)
+          .boolean("lidar_depth", [](F o) -> bool& { return o.odometry.lidar_depth; },
+                   "new landmarks take their depth from the lidar channel's sweep where its returns surround them "
+                   "(family lidar_depth)")
+          .choice<OdometryOptions::Exposure>(
+              "exposure", [](F o) -> OdometryOptions::Exposure& { return o.odometry.exposure; },
+              "lidar_depth: an image was exposed at its stamp (stamp), or at the stamp of the sweep that triggered it "
+              "(lidar_trigger)",
+              std::vector<std::pair<std::string, OdometryOptions::Exposure>>{
+                  {"stamp", OdometryOptions::Exposure::Stamp}, {"lidar_trigger", OdometryOptions::Exposure::LidarTrigger}})
+          .real("lidar_range_sigma", [](F o) -> double& { return o.odometry.lidar.range_sigma; }, "m",
+                "lidar_depth: standard deviation of a return's range", 0.001, 10)
           .integer("threads", &O::threads, "threads",
                    "OpenCV threads for KLT, ORB and PnP (the tracks do not depend on the count)", 1, 64);
   return t;
@@ -94,6 +105,7 @@ PluginSpec StereoPlugin::spec() {
       "Stereo visual odometry: KLT tracking verified by PnP, ORB keyframes, inverse-depth landmarks with "
       "reprojection factors (family visual) in the sliding window; makes the keyframes.";
   s.channels = {{"stereo", "stereo_images", "synchronized left/right grayscale pairs"},
+                {"lidar", "point_cloud", "lidar_depth only: the sweeps whose returns give new landmarks their depth"},
                 {"feature_grid", "custom:lvio.feature_grid",
                  "per keyframe, features matched to the previous keyframe and their mean flow per grid cell", true}};
   s.params = table().specs();
@@ -116,6 +128,18 @@ void StereoPlugin::configure(PluginContext& ctx, const Params& params) {
   ctx.register_family("visual", family);
   odometry_ = std::make_unique<StereoOdometry>(ctx, rig_, o.odometry);
   ctx.subscribe(ctx.channel("stereo"), [this](const Measurement& m) { on_images(m); });
+  if (o.odometry.lidar_depth) {
+    FamilyOptions depth;
+    depth.loss = RobustLoss::Huber;
+    depth.loss_scale = 1.0;  // σ: a depth further from the views' than its own σ counts linearly
+    depth.marginalize = false;  // on the plugin's landmarks, like the visual family
+    ctx.register_family("lidar_depth", depth);
+    const std::string lidar = ctx.channel("lidar");
+    odometry_->use_lidar(ctx.calibration(lidar).T_body_sensor);
+    ctx.subscribe(lidar, [this](const Measurement& m) {
+      if (const auto* cloud = std::get_if<PointCloud>(&m.payload)) odometry_->on_scan(m.stamp, *cloud);
+    });
+  }
 }
 
 void StereoPlugin::on_images(const Measurement& m) {

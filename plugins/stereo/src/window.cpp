@@ -1,6 +1,7 @@
 // Keeping the visual part of the graph bounded and the local map in step with the solver.
 #include <unordered_map>
 #include <unordered_set>
+#include <utility>
 
 #include "stereo_odometry.hpp"
 
@@ -69,6 +70,13 @@ void StereoOdometry::reject_outliers(const GraphSnapshot& solved, Transaction& t
   std::vector<LandmarkId> gone;
   std::unordered_set<LandmarkId> untrack;
   for (auto& [id, l] : map_.all()) {
+    // A lidar depth the solve could not reconcile with the views (a return from behind the feature's corner, a
+    // thin pole) goes; the landmark stays.
+    if (l.depth_factor != 0 && window.count(l.host))
+      if (const auto cost = solved.cost(l.depth_factor); cost && 2 * *cost > max_r2) {
+        ctx_.diagnostics().count("lidar_depths_rejected");
+        tx.remove_factor(std::exchange(l.depth_factor, 0));
+      }
     for (auto it = l.observations.begin(); it != l.observations.end();) {
       const std::optional<double> cost = window.count(it->keyframe) ? solved.cost(it->factor) : std::nullopt;
       if (!cost || 2 * *cost <= max_r2) {

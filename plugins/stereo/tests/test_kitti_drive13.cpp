@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "feature_extractor.hpp"
+#include "lidar_depth.hpp"
 #include "lvio/kitti_raw/kitti_raw_source.hpp"
 #include "lvio_test/data.hpp"
 #include "lvio_test/source_harness.hpp"
@@ -177,6 +178,58 @@ TEST(KittiDrive13, ZnccDisparityIsLessBiasedThanKltAgainstTheVelodyne) {
   EXPECT_LT(std::abs(r), std::abs(median(klt.right_half)));
   std::printf("  ZNCC, 10-40 m: left half %+.3f px (%zu points), right half %+.3f px "
               "(%zu points)\n", l, left_half.size(), r, right_half.size());
+}
+
+// The lidar depth of ORB features (lidar_depth.hpp) against their stereo depth, every 5th frame. KITTI's cameras
+// are exposed as the Velodyne faces forward, at the scan's stamp; the motion during the sweep is the ground truth's.
+TEST(KittiDrive13, LidarDepthAgreesWithStereo) {
+  LVIO_REQUIRE_DATA(kDrive);
+  Drive d;
+  const Calibration cal = d.source.calibration();
+  const StereoRig rig = StereoRig::from(cal.channels.at("stereo"));
+  SweepBuffer sweeps(rig.left, rig.T_body_left, cal.channels.at("velodyne").T_body_sensor);
+  const KltTracker klt;
+  const StereoMatcher matcher(rig, klt);
+  const FeatureExtractor extractor;
+  const std::vector<StampedPose> truth = d.source.ground_truth();
+  const double fb = rig.left.k().fx * rig.baseline();
+  std::vector<double> ratios, sigmas;
+  std::size_t features = 0;
+  int frames = 0;
+  while (auto m = d.source.next()) {
+    if (const auto* c = std::get_if<PointCloud>(&m->payload)) sweeps.add(m->stamp, *c);
+    if (m->channel != "stereo" || frames++ % 5) continue;
+    const SweepBuffer::Sweep* sweep = sweeps.nearest(m->stamp, 0.1);
+    const auto after = std::lower_bound(truth.begin(), truth.end(), m->stamp,
+                                        [](const StampedPose& a, Timestamp t) { return a.stamp < t; });
+    if (!sweep || after == truth.begin() || after == truth.end()) continue;
+    const auto before = std::prev(after);
+    const Eigen::Isometry3d delta = before->pose.inverse() * after->pose;
+    const double span = to_seconds(after->stamp - before->stamp);
+    const SweepDepth lidar(*sweep, 0.0, [&](double dt) { return scaled_motion(delta, dt / span); }, rig.left,
+                           rig.T_body_left);
+    const auto [px, matches] = match_features(std::get<StereoImages>(m->payload), extractor, klt, matcher);
+    for (std::size_t i = 0; i < matches.size(); ++i) {
+      if (!matches[i] || matches[i]->depth < 5 || matches[i]->depth > 30) continue;
+      ++features;
+      if (const auto z = lidar.at_stereo({px[i].x, px[i].y}, matches[i]->left_normalized, matches[i]->depth, fb)) {
+        ratios.push_back(matches[i]->depth / z->depth);
+        sigmas.push_back(z->sigma / z->depth);
+      }
+    }
+  }
+  ASSERT_GT(ratios.size(), 100u);
+  const double r = median(ratios);
+  std::vector<double> abs_dev;
+  for (double x : ratios) abs_dev.push_back(std::abs(x - r));
+  std::printf("  %zu of %zu stereo features at 5-30 m have a lidar depth: median stereo/lidar depth %.4f, median "
+              "deviation %.3f; median lidar sigma %.2f %% of the depth\n",
+              ratios.size(), features, r, median(abs_dev), 100 * median(sigmas));
+  // Measured: 681 of 1786, 1.0075 (the nearest-return comparison above gives the same), 0.011, 1.11 %.
+  EXPECT_GT(static_cast<double>(ratios.size()), 0.3 * static_cast<double>(features));
+  EXPECT_NEAR(r, 1.0, 0.02);
+  EXPECT_LT(median(abs_dev), 0.03);
+  EXPECT_LT(median(sigmas), 0.02);
 }
 
 TEST(KittiDrive13, MotionOfTheWholePipelineFollowsGroundTruth) {
