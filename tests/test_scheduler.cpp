@@ -240,6 +240,43 @@ TEST_P(SchedulerModes, PluginOutputsReachSubscribersAndPredictionsAreShared) {
   EXPECT_DOUBLE_EQ(asker->predicted.back(), 3.0);
 }
 
+// Reports a frame per "cam" message and also reads "scan" (as the stereo plugin reads the lidar's sweeps for
+// depth); predicts x = t.
+class CamTracker final : public Plugin {
+ public:
+  void configure(PluginContext& ctx, const Params&) override {
+    ctx.subscribe("cam", [&ctx](const Measurement& m) {
+      Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+      T.translation().x() = to_seconds(m.stamp);
+      ctx.report_frame_pose(m.stamp, T);
+    });
+    ctx.subscribe("scan", [](const Measurement&) {});
+    ctx.provide_pose_prediction([](Timestamp t) -> std::optional<Eigen::Isometry3d> {
+      Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+      T.translation().x() = to_seconds(t);
+      return T;
+    });
+  }
+};
+
+TEST_P(SchedulerModes, AnOutageOfTheFramesInputIsPredictedWhateverElseTheirPluginReads) {
+  FactorGraph graph;
+  Scheduler sched(graph, mode(GetParam()));
+  std::vector<MeasurementPtr> cam, scan;
+  for (int i = 1; i <= 30; ++i) {
+    if (i < 10 || i > 14) cam.push_back(tick("cam", i * 100 * ms));  // 1.0-1.4 s missing
+    scan.push_back(tick("scan", i * 100 * ms + 5 * ms));
+  }
+  sched.add_source("c", std::make_shared<ListSource>(cam), channels_spec({"cam"}), {});
+  sched.add_source("l", std::make_shared<ListSource>(scan), channels_spec({"scan"}), {});
+  sched.add_plugin("tracker", std::make_shared<CamTracker>(), channels_spec({"cam", "scan"}), {});
+  const auto stats = sched.run();
+  ASSERT_EQ(stats.trajectory.size(), 30u);
+  ASSERT_EQ(stats.predicted.size(), 1u);
+  EXPECT_EQ(stats.predicted[0].first, 1000 * ms);
+  EXPECT_EQ(stats.predicted[0].frames, 5u);
+}
+
 TEST(Scheduler, PublishingOnAChannelThatIsNotAnOutputFailsThePluginNotTheRun) {
   class Rogue final : public Plugin {
    public:

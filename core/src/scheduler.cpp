@@ -174,12 +174,12 @@ struct Scheduler::Impl final : SlotHost {
         if (slot->instance_name() == main) main_slot = slot.get();
       if (!main_slot) return;
     }
-    for (const auto& [channel, callback] : main_slot->subscriptions())
-      if (channel == m.channel) {
-        frame_gaps.input(m.stamp);
-        predicting = false;
-        return;
-      }
+    // Its frames come from its first subscription (lvio/plugin.hpp); its others (the stereo's lidar sweeps) say
+    // nothing about an outage of that input.
+    const auto& subscriptions = main_slot->subscriptions();
+    if (subscriptions.empty()) return;
+    // The input's own return ends an outage too: the frames it left behind are predicted first.
+    const bool input = subscriptions.front().first == m.channel;
     for (Timestamp s : frame_gaps.missed(m.stamp)) {
       const auto pose = predict_pose(s);
       if (!pose) continue;
@@ -189,6 +189,10 @@ struct Scheduler::Impl final : SlotHost {
                                                   " s: frames predicted (summary.json: predicted_spans)");
       predicting = true;
       recorder.add_predicted(s, *pose, frame_gaps.period() / 2);
+    }
+    if (input) {
+      frame_gaps.input(m.stamp);
+      predicting = false;
     }
   }
 

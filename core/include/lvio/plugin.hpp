@@ -51,7 +51,9 @@ class PluginContext {
   virtual const std::string& instance_name() const = 0;
   // The channel the config assigns to one of the plugin's declared roles.
   virtual std::string channel(const std::string& role) const = 0;
-  // Callbacks run on the plugin's own core-owned thread (inline in deterministic mode), in timestamp order.
+  // Callbacks run on the plugin's own core-owned thread (inline in deterministic mode), in timestamp order. A
+  // plugin that reports frame poses takes its frames from its first subscription: when that channel falls silent
+  // (a camera outage), the core fills the frames with the pose predictor's.
   virtual void subscribe(const std::string& channel, Callback callback) = 0;
   // A named helper thread owned and joined by the core: `step` does one unit of work and returns whether more is
   // pending; the returned function wakes it. In deterministic mode steps run inline between measurements.
