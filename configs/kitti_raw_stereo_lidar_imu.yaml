@@ -6,6 +6,9 @@ include: kitti_raw_stereo_imu.yaml
 plugins:
   stereo:
     keyframe_interval: 0.5     # s: with the lidar, denser keyframes pay (docs/benchmarks.md, issue 11)
+    channels: {lidar: velodyne}
+    lidar_depth: true          # new landmarks take their depth from the sweep (plugins/stereo/README.md)
+    exposure: lidar_trigger    # KITTI's cameras fire as the Velodyne faces forward; images are stamped 17 ms later
   lidar:
     channels: {lidar: velodyne, idle_clock: stereo}
     create_keyframes: when_idle

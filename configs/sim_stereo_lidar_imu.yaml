@@ -6,6 +6,9 @@
 include: sim_stereo_imu.yaml
 
 plugins:
+  stereo:
+    channels: {lidar: velodyne}
+    lidar_depth: true          # new landmarks take their depth from the sweep (plugins/stereo/README.md)
   lidar:
     channels: {lidar: velodyne, idle_clock: stereo}
     create_keyframes: when_idle

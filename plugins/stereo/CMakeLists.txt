@@ -17,6 +17,7 @@ add_library(lvio_stereo_frontend STATIC
   src/keyframe.cpp
   src/relocalization.cpp
   src/window.cpp
+  src/landmark_depths.cpp
   src/stereo_plugin.cpp)
 target_include_directories(lvio_stereo_frontend PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(lvio_stereo_frontend PUBLIC lvio::core opencv_core opencv_imgproc opencv_video

@@ -7,9 +7,9 @@
 # CASE: sim_k00 (1000 frames of the simulator's KITTI 00 drive, stereo and stereo+IMU, KITTI devkit metric),
 # sim_faults (2 s IMU dropout, 1 s camera blackout, determinism), sim_camera_drop (3 s camera drop), sim_texture_poor, kitti_raw_0013
 # (real drive_0013, stereo and stereo+IMU), kitti_odometry_0013 (drive_0013 laid out as an odometry sequence), euroc (real EuRoC V1_01 start);
-# lidar_sim_k00 (lidar+IMU, and stereo+lidar+IMU against vio_sim_k00's stereo+IMU run), lidar_sim_faults (a lidar-
+# lidar_sim_k00 (lidar+IMU, stereo+lidar+IMU and stereo+IMU with lidar depth against vio_sim_k00's stereo+IMU run), lidar_sim_faults (a lidar-
 # degenerate corridor, a blind camera), lidar_kitti_raw_0013 (real drive_0013: lidar+IMU, stereo+lidar+IMU against
-# vio_kitti_raw_0013's stereo+IMU, lidar alone as an odometry sequence); global_follow (a synthetic loop closure
+# vio_kitti_raw_0013's stereo+IMU, stereo with lidar depth against its stereo, lidar alone as an odometry sequence); global_follow (a synthetic loop closure
 # moves the window: stereo+lidar+IMU with and without it).
 set -euo pipefail
 bin="$1" src="$2" work="$3" case="$4"
@@ -121,6 +121,11 @@ case "$case" in
     "${score[@]}" --config "$src/configs/sim_stereo_lidar_imu.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
       --out "$work/k00_stereo_lidar_imu" --kitti --baseline "$work/k00_stereo_imu" \
       --check 'kitti_t_pct<=0.8' --check 'kitti_t_pct<baseline_kitti_t_pct' --check 'counter:imu.initialized>=1'
+    # Stereo + IMU with the lidar for landmark depths only (no lidar factors): 0.64 % -> 0.36 % (docs/benchmarks.md).
+    "${score[@]}" --config "$src/configs/sim_stereo_imu.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
+      --out "$work/k00_stereo_imu_lidar_depth" --kitti --baseline "$work/k00_stereo_imu" \
+      --set plugins.stereo.lidar_depth=true --set plugins.stereo.channels.lidar=velodyne \
+      --check 'kitti_t_pct<=0.5' --check 'kitti_t_pct<baseline_kitti_t_pct' --check 'counter:stereo.lidar_depths>=10000'
     ;;
   global_follow)
     # A synthetic loop closure 12 s in displaces the current keyframe by 2 m (tests/integration/loop_jolt.yaml):
@@ -174,7 +179,13 @@ case "$case" in
     "${score[@]}" --config "$src/configs/kitti_raw_stereo_lidar_imu.yaml" --dataset "$drive" \
       --out "$work/0013_stereo_lidar_imu" --baseline "$work/0013_stereo_imu" \
       --check 'ate_rmse_m<=0.25' --check 'ate_rmse_m<baseline_ate_rmse_m' --check 'counter:imu.initialized>=1' \
-      --check 'frames==60'
+      --check 'frames==60' --check 'counter:stereo.lidar_depths>=500'
+    # Stereo with the lidar for landmark depths only: the scale bias of stereo alone (displacement ratio 1.017-1.019)
+    # goes (0.999-1.002), ATE 0.32-0.35 -> 0.18-0.23 m over solver tolerances. The stereo run is vio_kitti_raw_0013's.
+    "${score[@]}" --config "$src/configs/kitti_raw_stereo.yaml" --dataset "$drive" --out "$work/0013_stereo_lidar_depth" \
+      --baseline "$work/0013_stereo" --set plugins.stereo.lidar_depth=true --set plugins.stereo.channels.lidar=velodyne \
+      --set plugins.stereo.exposure=lidar_trigger --check 'ate_rmse_m<=0.25' --check 'ate_rmse_m<baseline_ate_rmse_m' \
+      --check 'displacement_ratio>=0.988' --check 'displacement_ratio<=1.012' --check 'frames==60'
     rm -rf "$work/odometry_0013_lidar"
     /usr/bin/python3 "$src/tests/integration/kitti_odometry_from_raw.py" "$drive" "$work/odometry_0013_lidar"
     "${score[@]}" --config "$src/configs/kitti_odometry_lidar.yaml" --dataset "$work/odometry_0013_lidar" \

@@ -61,31 +61,8 @@ StereoOdometry::MapMatches StereoOdometry::refind(const Features& f, const Eigen
   return out;
 }
 
-std::optional<SweepDepth> StereoOdometry::sweep_depth(Timestamp stamp, const Eigen::Isometry3d& T_world_body) const {
-  // One sweep of a 10 Hz lidar: a farther sweep is not this image's.
-  constexpr double kSweepPeriod = 0.1;  // s
-  // The motion during the sweep is the last frame-to-frame motion; one older than this says little about it.
-  constexpr double kMaxMotionSpan = 0.3;  // s
-  const SweepBuffer::Sweep* sweep = sweeps_ ? sweeps_->nearest(stamp, kSweepPeriod) : nullptr;
-  if (!sweep) return std::nullopt;
-  const double exposure = o_.exposure == OdometryOptions::Exposure::LidarTrigger ? 0.0 : to_seconds(stamp - sweep->stamp);
-  Eigen::Isometry3d delta = Eigen::Isometry3d::Identity();
-  double span = 1;
-  if (!history_.empty()) {
-    const StampedPose last = history_.last();
-    const double dt = to_seconds(stamp - last.stamp);
-    if (dt > 0 && dt <= kMaxMotionSpan) {
-      delta = last.pose.inverse() * T_world_body;
-      span = dt;
-    }
-  }
-  return SweepDepth(*sweep, exposure, [delta, span](double dt) { return scaled_motion(delta, dt / span); }, rig_.left,
-                    rig_.T_body_left, o_.lidar);
-}
-
 std::vector<StereoOdometry::NewPoint> StereoOdometry::new_points(const Features& f, const std::vector<bool>& used,
-                                                                 const Pyramid& left_pyr, const Pyramid& right_pyr,
-                                                                 const SweepDepth* lidar) {
+                                                                 const Pyramid& left_pyr, const Pyramid& right_pyr) {
   ScopedTimer t(ctx_.diagnostics(), "triangulate");
   std::vector<cv::Point2f> pixels;
   std::vector<std::size_t> index;
@@ -96,13 +73,8 @@ std::vector<StereoOdometry::NewPoint> StereoOdometry::new_points(const Features&
   }
   const auto matches = stereo_.match(left_pyr, right_pyr, pixels);
   std::vector<NewPoint> out;
-  for (std::size_t i = 0; i < matches.size(); ++i) {
-    if (!matches[i]) continue;
-    out.push_back({pixels[i], *matches[i], f.descriptors.row(static_cast<int>(index[i])).clone(), std::nullopt});
-    if (lidar)
-      out.back().lidar = lidar->at_stereo({pixels[i].x, pixels[i].y}, matches[i]->left_normalized, matches[i]->depth,
-                                          rig_.left.k().fx * rig_.baseline());
-  }
+  for (std::size_t i = 0; i < matches.size(); ++i)
+    if (matches[i]) out.push_back({pixels[i], *matches[i], f.descriptors.row(static_cast<int>(index[i])).clone()});
   return out;
 }
 
@@ -131,7 +103,7 @@ void StereoOdometry::observe(Landmark& l, KeyframeId kf, const cv::Point2f& pixe
   l.last_pixel = pixel;
 }
 
-void StereoOdometry::add_landmark(KeyframeId kf, const Eigen::Isometry3d& T_world_body, const NewPoint& p) {
+LandmarkId StereoOdometry::add_landmark(KeyframeId kf, const Eigen::Isometry3d& T_world_body, const NewPoint& p) {
   Landmark l;
   l.host = kf;
   l.bearing = Eigen::Vector3d(p.match.left_normalized.x(), p.match.left_normalized.y(), 1.0);
@@ -139,20 +111,12 @@ void StereoOdometry::add_landmark(KeyframeId kf, const Eigen::Isometry3d& T_worl
                                                      rig_.T_left_right.inverse(), o_.sigma_px);
   // Until a second keyframe sees it, the frames track against this depth: the one its first solve will give.
   l.inverse_depth = best_fit_inverse_depth(*l.host_factor, 1.0 / p.match.depth);
-  if (p.lidar) {
-    // Both depths, each weighted by its information: the host stereo factor's, linearized at its best fit.
-    l.depth_prior = std::make_shared<InverseDepthPriorFactor>(p.lidar->depth, p.lidar->sigma);
-    const double info_stereo = host_information(*l.host_factor, l.inverse_depth);
-    const double info_lidar = 1.0 / (l.depth_prior->sigma() * l.depth_prior->sigma());
-    l.inverse_depth = (info_stereo * l.inverse_depth + info_lidar * l.depth_prior->inverse_depth()) /
-                      (info_stereo + info_lidar);
-    ctx_.diagnostics().count("lidar_depths");
-  }
   l.world = LandmarkMap::world_point(l, T_world_body, rig_.T_body_left);
   l.descriptor = p.descriptor;
   l.last_keyframe = kf;
   l.last_pixel = p.pixel;
   tracks_.push_back({map_.add(std::move(l)), p.pixel});
+  return tracks_.back().landmark;
 }
 
 bool StereoOdometry::make_keyframe(Timestamp stamp, Eigen::Isometry3d& T_world_body, const Pyramid& left_pyr,
@@ -166,7 +130,6 @@ bool StereoOdometry::make_keyframe(Timestamp stamp, Eigen::Isometry3d& T_world_b
   // keyframe exists (relocalization sets its pose, and without enough new points there is no keyframe).
   Features f;
   MapMatches refound;
-  std::optional<SweepDepth> lidar;
   std::vector<NewPoint> fresh;
   auto find_features = [&] {
     {
@@ -186,11 +149,7 @@ bool StereoOdometry::make_keyframe(Timestamp stamp, Eigen::Isometry3d& T_world_b
     ctx_.diagnostics().count("refound", static_cast<std::int64_t>(refound.size()));
     std::vector<bool> used(f.keypoints.size(), false);
     for (const auto& [k, id] : refound) used[k] = true;
-    if (sweeps_) {
-      ScopedTimer tl(ctx_.diagnostics(), "lidar_depth");
-      lidar = sweep_depth(stamp, T_world_body);
-    }
-    fresh = new_points(f, used, left_pyr, right_pyr, lidar ? &*lidar : nullptr);
+    fresh = new_points(f, used, left_pyr, right_pyr);
   };
   if (restart) {
     find_features();
@@ -212,6 +171,10 @@ bool StereoOdometry::make_keyframe(Timestamp stamp, Eigen::Isometry3d& T_world_b
     }
     tracked_stereo = stereo_.match(left_pyr, right_pyr, pixels, depths);
   }
+
+  // The sweeps around the last keyframe are in now: its new landmarks take their lidar depths before any of them
+  // enters the graph.
+  attach_lidar_depths();
 
   // The keyframe with the observations of its tracked landmarks goes first, so that its solve can start while the
   // new features are found (a threaded run's solve overlaps them; an inline one runs after this task, with both).
@@ -254,7 +217,9 @@ bool StereoOdometry::make_keyframe(Timestamp stamp, Eigen::Isometry3d& T_world_b
     observe(*l, kf, f.keypoints[k].pt, std::nullopt, tail);
     tracks_.push_back({id, f.keypoints[k].pt});
   }
-  for (const NewPoint& p : fresh) add_landmark(kf, T_world_body, p);
+  std::vector<LandmarkId> created;
+  for (const NewPoint& p : fresh) created.push_back(add_landmark(kf, T_world_body, p));
+  if (sweeps_) await_lidar_depths(kf, stamp, T_world_body, fresh, created);
   ctx_.diagnostics().count("landmarks_created", static_cast<std::int64_t>(fresh.size()));
   ctx_.diagnostics().count("keyframes");
   prune(tail);

@@ -7,8 +7,9 @@
 namespace lvio::stereo {
 namespace {
 
-// A keyframe needs the sweep around its own image; the ones before it are kept for a camera that lags its lidar.
-constexpr std::size_t kSweepsKept = 3;
+// Sweeps kept at most, whatever drop_before says: 5 s of a 10 Hz lidar (a camera silent that long makes no
+// keyframe to ask for them).
+constexpr std::size_t kMaxSweeps = 50;
 // Returns that project this far outside the image are kept too: the motion to the exposure may bring them in.
 constexpr double kViewMargin = 100;  // px
 // A return timed further than this from its sweep's stamp is not from a spinning lidar's sweep: it is dropped.
@@ -38,7 +39,11 @@ void SweepBuffer::add(Timestamp stamp, const PointCloud& cloud) {
     s.time.push_back(t);
   }
   sweeps_.push_back(std::move(s));
-  while (sweeps_.size() > kSweepsKept) sweeps_.pop_front();
+  while (sweeps_.size() > kMaxSweeps) sweeps_.pop_front();
+}
+
+void SweepBuffer::drop_before(Timestamp t) {
+  while (!sweeps_.empty() && sweeps_.front().stamp < t) sweeps_.pop_front();
 }
 
 const SweepBuffer::Sweep* SweepBuffer::nearest(Timestamp t, double max_gap) const {

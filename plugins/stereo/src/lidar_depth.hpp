@@ -35,7 +35,7 @@ struct DepthSample {
 };
 
 // The returns that may fall into the camera's view, held in the body frame with their measurement times, until a
-// keyframe asks for depths. Only the last few sweeps are kept.
+// keyframe asks for depths.
 class SweepBuffer {
  public:
   SweepBuffer(const Camera& camera, const Eigen::Isometry3d& T_body_camera, const Eigen::Isometry3d& T_body_lidar);
@@ -48,6 +48,7 @@ class SweepBuffer {
   };
   // The sweep whose stamp is nearest to t, within `max_gap` s; nullptr when none is.
   const Sweep* nearest(Timestamp t, double max_gap) const;
+  void drop_before(Timestamp t);  // the sweeps no keyframe will ask for
 
  private:
   const Camera& camera_;

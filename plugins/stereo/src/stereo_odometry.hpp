@@ -68,7 +68,6 @@ class StereoOdometry {
     cv::Point2f pixel;
     StereoMatch match;
     cv::Mat descriptor;
-    std::optional<DepthSample> lidar;
   };
 
   // stereo_odometry.cpp: the per-frame path.
@@ -86,9 +85,7 @@ class StereoOdometry {
   bool make_keyframe(Timestamp stamp, Eigen::Isometry3d& T_world_body, const Pyramid& left_pyr, const cv::Mat& left,
                      const cv::Mat& right, bool restart);
   std::vector<NewPoint> new_points(const Features& f, const std::vector<bool>& used, const Pyramid& left_pyr,
-                                   const Pyramid& right_pyr, const SweepDepth* lidar);
-  // The latest sweep seen from this frame's camera, its returns moved by the motion since the last frame.
-  std::optional<SweepDepth> sweep_depth(Timestamp stamp, const Eigen::Isometry3d& T_world_body) const;
+                                   const Pyramid& right_pyr);
   // Keypoint index -> landmark, for landmarks of the local map that KLT does not track, matched by descriptor within
   // `radius` px of their projection.
   using MapMatches = std::vector<std::pair<std::size_t, LandmarkId>>;
@@ -102,7 +99,20 @@ class StereoOdometry {
 
   void observe(Landmark& l, KeyframeId kf, const cv::Point2f& pixel, const std::optional<StereoMatch>& stereo,
                Transaction& tx);
-  void add_landmark(KeyframeId kf, const Eigen::Isometry3d& T_world_body, const NewPoint& p);
+  LandmarkId add_landmark(KeyframeId kf, const Eigen::Isometry3d& T_world_body, const NewPoint& p);
+
+  // landmark_depths.cpp: lidar depths for a keyframe's new landmarks, taken at the next keyframe, when every sweep
+  // around the first has come (a sweep stamped with its image may come after it).
+  void await_lidar_depths(KeyframeId kf, Timestamp stamp, const Eigen::Isometry3d& T_world_body,
+                          const std::vector<NewPoint>& points, const std::vector<LandmarkId>& ids);
+  void attach_lidar_depths();
+  struct PendingDepths {
+    KeyframeId keyframe = 0;
+    Timestamp stamp = 0;
+    Eigen::Isometry3d delta = Eigen::Isometry3d::Identity();  // the body's last frame-to-frame motion there,
+    double span = 1;                                          // over this many s
+    std::vector<std::pair<LandmarkId, NewPoint>> points;
+  };
   KeyframeState initial_state(Timestamp stamp, const Eigen::Isometry3d& T_world_body) const;
 
   // window.cpp: keeping the graph bounded and the map in step with it.
@@ -121,6 +131,7 @@ class StereoOdometry {
   PoseVerifier pnp_;
   LandmarkMap map_;
   std::optional<SweepBuffer> sweeps_;  // lidar_depth
+  std::optional<PendingDepths> pending_depths_;
   std::vector<Track> tracks_;
   Pyramid previous_;
   PoseHistory history_;               // the last two reported poses: constant velocity and keyframe velocity
