@@ -27,6 +27,7 @@ add_library(lvio_core SHARED
   src/system.cpp
   src/threaded_executor.cpp
   src/trajectory_io.cpp
+  src/atomic_file.cpp
   src/trajectory_recorder.cpp
   src/frame_gaps.cpp
   src/transaction.cpp)

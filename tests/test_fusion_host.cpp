@@ -104,6 +104,37 @@ TEST_F(FusionHost, BadInputExitsNonZeroWithOneClearLine) {
   }
 }
 
+// Issue 12: a byte that is not UTF-8 in the text summary.json quotes (a Latin-1 file name here) aborted the run at
+// its end with a JSON error and a 0-byte summary.json.
+TEST_F(FusionHost, ANonUtf8FileNameIsEscapedInTheSummary) {
+  fs::create_directories(out_);
+  const fs::path latin1 = out_ / "caf\xE9.yaml";  // "café" in Latin-1
+  fs::copy_file(demo_, latin1);
+  const auto r = host("'" + latin1.string() + "' --quiet --output " + (out_ / "run").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto summary = nlohmann::json::parse(std::ifstream(out_ / "run" / "summary.json"));
+  const std::string config = summary["config"];
+  EXPECT_NE(config.find("caf\\xE9.yaml"), std::string::npos) << config;
+}
+
+// A full disk (here the partial file is /dev/full) names the file and the reason, leaves the earlier run's file in
+// place, and nothing half-written under the output's name.
+TEST_F(FusionHost, AWriteErrorNamesTheFileAndKeepsTheEarlierOutput) {
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "/dev/full is absent";
+  fs::create_directories(out_);
+  { std::ofstream(out_ / "trajectory.tum") << "an earlier run's trajectory\n"; }
+  fs::create_symlink("/dev/full", out_ / "trajectory.tum.partial");
+  const auto r = host(demo_ + " --quiet --output " + out_.string());
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find((out_ / "trajectory.tum").string() + ": write failed: No space left on device"),
+            std::string::npos)
+      << r.output;
+  std::ifstream tum(out_ / "trajectory.tum");
+  std::string line;
+  std::getline(tum, line);
+  EXPECT_EQ(line, "an earlier run's trajectory");
+}
+
 TEST_F(FusionHost, DescribePrintsParametersWithDefaultsAndUnits) {
   const auto r = host("--describe synthetic");
   ASSERT_EQ(r.code, 0) << r.output;

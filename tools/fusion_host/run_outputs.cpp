@@ -1,10 +1,11 @@
 #include "run_outputs.hpp"
 
 #include <cmath>
-#include <fstream>
+#include <cstdio>
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "lvio/atomic_file.hpp"
 #include "lvio/trajectory_io.hpp"
 
 namespace lvio::host {
@@ -30,12 +31,71 @@ std::optional<TruthComparison> compare_to_truth(const std::vector<StampedPose>& 
   return c;
 }
 
-namespace {
-void write_json(const std::string& path, const nlohmann::json& j) {
-  std::ofstream out(path);
-  out << j.dump(2) << "\n";
-  if (!out) throw std::runtime_error(path + ": write failed");
+std::string escape_invalid_utf8(const std::string& s) {
+  std::string out;
+  out.reserve(s.size());
+  const auto byte = [&](std::size_t i) { return static_cast<unsigned char>(s[i]); };
+  for (std::size_t i = 0; i < s.size();) {
+    const unsigned char c = byte(i);
+    // The length of the sequence c starts, and the range its second byte must fall in (no overlong forms, no
+    // surrogates, nothing above U+10FFFF).
+    std::size_t n = 0;
+    unsigned char lo = 0x80, hi = 0xBF;
+    if (c < 0x80) {
+      n = 1;
+    } else if (c >= 0xC2 && c <= 0xDF) {
+      n = 2;
+    } else if (c >= 0xE0 && c <= 0xEF) {
+      n = 3;
+      if (c == 0xE0) lo = 0xA0;
+      if (c == 0xED) hi = 0x9F;
+    } else if (c >= 0xF0 && c <= 0xF4) {
+      n = 4;
+      if (c == 0xF0) lo = 0x90;
+      if (c == 0xF4) hi = 0x8F;
+    }
+    bool valid = n > 0 && i + n <= s.size();
+    for (std::size_t k = 1; valid && k < n; ++k) {
+      const unsigned char b = byte(i + k);
+      valid = k == 1 ? (b >= lo && b <= hi) : (b >= 0x80 && b <= 0xBF);
+    }
+    if (valid) {
+      out.append(s, i, n);
+      i += n;
+    } else {
+      static const char* const kHex = "0123456789ABCDEF";
+      out += {'\\', 'x', kHex[c >> 4], kHex[c & 0xF]};
+      ++i;
+    }
+  }
+  return out;
 }
+
+namespace {
+
+// Every string and key made valid UTF-8, which JSON requires: warnings quote file names and file contents as they
+// are, Latin-1 paths or binary garbage included.
+nlohmann::json valid_utf8(const nlohmann::json& j) {
+  if (j.is_string()) return escape_invalid_utf8(j.get<std::string>());
+  if (j.is_array()) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& v : j) out.push_back(valid_utf8(v));
+    return out;
+  }
+  if (j.is_object()) {
+    nlohmann::json out = nlohmann::json::object();
+    for (const auto& [k, v] : j.items()) out[escape_invalid_utf8(k)] = valid_utf8(v);
+    return out;
+  }
+  return j;
+}
+
+void write_json(const std::string& path, const nlohmann::json& j) {
+  AtomicFile out(path);
+  out.write(valid_utf8(j).dump(2) + "\n");
+  out.commit();
+}
+
 }  // namespace
 
 void write_outputs(const std::string& dir, const std::string& config_path, System& system, const RunStats& stats,
@@ -43,8 +103,12 @@ void write_outputs(const std::string& dir, const std::string& config_path, Syste
   write_tum(dir + "/trajectory.tum", stats.trajectory);
   write_kitti(dir + "/trajectory.kitti", stats.trajectory);
   write_euroc(dir + "/trajectory.euroc.csv", stats.trajectory);
+  // The folder holds this run's outputs only: an earlier run's ground truth would look like this one's.
   const auto gt = system.scheduler().ground_truth();
-  if (!gt.empty()) write_tum(dir + "/ground_truth.tum", gt);
+  if (!gt.empty())
+    write_tum(dir + "/ground_truth.tum", gt);
+  else
+    std::remove((dir + "/ground_truth.tum").c_str());
 
   nlohmann::json timing = nlohmann::json::object();
   for (const auto& [module, s] : system.scheduler().timings().stats())

@@ -18,6 +18,10 @@ struct TruthComparison {
 std::optional<TruthComparison> compare_to_truth(const std::vector<StampedPose>& estimate,
                                                 const std::vector<StampedPose>& truth);
 
+// `s` with every byte that is not part of a valid UTF-8 sequence written as \xNN.
+std::string escape_invalid_utf8(const std::string& s);
+
+// Each file is written whole or not at all (lvio/atomic_file.hpp).
 void write_outputs(const std::string& dir, const std::string& config_path, System& system, const RunStats& stats,
                    const std::optional<TruthComparison>& truth);
 

@@ -39,7 +39,8 @@ void StereoOdometry::attach_lidar_depths() {
   const SweepBuffer::Sweep* sweep = sweeps_->nearest(p.stamp, kSweepPeriod);
   if (!sweep) return ctx_.diagnostics().count("keyframes_without_sweep");
   const auto host = ctx_.graph().keyframe(p.keyframe);  // its newest estimate: the map moves with it
-  const double exposure = o_.exposure == OdometryOptions::Exposure::LidarTrigger ? 0.0 : to_seconds(p.stamp - sweep->stamp);
+  const double exposure =
+      o_.exposure == OdometryOptions::Exposure::LidarTrigger ? 0.0 : to_seconds(p.stamp - sweep->stamp);
   const SweepDepth depth(
       *sweep, exposure, [&p](double dt) { return scaled_motion(p.delta, dt / p.span); }, rig_.left, rig_.T_body_left,
       o_.lidar);
@@ -53,8 +54,8 @@ void StereoOdometry::attach_lidar_depths() {
     l->depth_prior = std::make_shared<InverseDepthPriorFactor>(z->depth, z->sigma);
     const double info_stereo = host_information(*l->host_factor, l->inverse_depth);
     const double info_lidar = 1.0 / (l->depth_prior->sigma() * l->depth_prior->sigma());
-    l->inverse_depth = (info_stereo * l->inverse_depth + info_lidar * l->depth_prior->inverse_depth()) /
-                       (info_stereo + info_lidar);
+    l->inverse_depth =
+        (info_stereo * l->inverse_depth + info_lidar * l->depth_prior->inverse_depth()) / (info_stereo + info_lidar);
     if (host) l->world = LandmarkMap::world_point(*l, host->pose(), rig_.T_body_left);
     ctx_.diagnostics().count("lidar_depths");
   }

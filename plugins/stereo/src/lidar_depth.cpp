@@ -155,7 +155,8 @@ std::optional<DepthSample> SweepDepth::at(const Eigen::Vector2d& pixel, const Ei
     while (end < hits.size() && hits[end].P.z() <= hits[end - 1].P.z() * (1 + o_.depth_step)) ++end;
     if (hits[end - 1].P.z() >= z_lo || end == hits.size()) break;
   }
-  const std::vector<Hit> run(hits.begin() + static_cast<std::ptrdiff_t>(begin), hits.begin() + static_cast<std::ptrdiff_t>(end));
+  const std::vector<Hit> run(hits.begin() + static_cast<std::ptrdiff_t>(begin),
+                             hits.begin() + static_cast<std::ptrdiff_t>(end));
   std::optional<Plane> plane = fit_plane(run);
   if (plane) {
     hits = run;

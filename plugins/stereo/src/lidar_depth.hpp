@@ -81,7 +81,7 @@ class SweepDepth {
   const Camera* camera_;
   LidarDepthOptions o_;
   std::vector<Eigen::Vector3f> points_;  // the camera frame at the exposure
-  std::vector<int> zbuffer_;            // per pixel, the index of its nearest return, -1 where none
+  std::vector<int> zbuffer_;             // per pixel, the index of its nearest return, -1 where none
 };
 
 }  // namespace lvio::stereo

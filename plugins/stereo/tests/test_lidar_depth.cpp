@@ -76,9 +76,9 @@ struct Rig {
   Camera camera = kitti_camera();
   Eigen::Isometry3d T_body_camera = body_camera();
   SweepBuffer buffer{camera, T_body_camera, Eigen::Isometry3d::Identity()};
-  SweepDepth depth_of(const PointCloud& cloud, const SweepDepth::Motion& motion = [](double) {
-    return Eigen::Isometry3d::Identity();
-  }) {
+  SweepDepth depth_of(
+      const PointCloud& cloud,
+      const SweepDepth::Motion& motion = [](double) { return Eigen::Isometry3d::Identity(); }) {
     buffer.add(0, cloud);
     return SweepDepth(*buffer.nearest(0, 0.1), 0.0, motion, camera, T_body_camera);
   }
@@ -94,8 +94,8 @@ TEST(LidarDepth, MeetsAWallAndTheRoadWhereTheTruthIs) {
   const Scene scene = wall_and_road(20);
   const SweepDepth d = rig.depth_of(sweep(scene));
   ASSERT_GT(d.returns(), 5000u);
-  for (const Eigen::Vector2d& px : {Eigen::Vector2d(700, 150), Eigen::Vector2d(300, 155), Eigen::Vector2d(900, 300),
-                                   Eigen::Vector2d(620, 200)}) {
+  for (const Eigen::Vector2d& px :
+       {Eigen::Vector2d(700, 150), Eigen::Vector2d(300, 155), Eigen::Vector2d(900, 300), Eigen::Vector2d(620, 200)}) {
     const auto s = d.at(px, rig.camera.unproject(px));
     ASSERT_TRUE(s) << px.transpose();
     const double z = rig.truth(scene, px);
@@ -150,7 +150,7 @@ TEST(LidarDepth, TakesTheSurfaceTheStereoMatchSaw) {
   const auto wall = d.at_stereo(beside, rig.camera.unproject(beside), 19.5, fb);
   ASSERT_TRUE(wall);
   EXPECT_NEAR(wall->depth, 19.7, 0.01);
-  EXPECT_FALSE(d.at_stereo(beside, rig.camera.unproject(beside), 7.6, fb));  // the pole's are all on one side
+  EXPECT_FALSE(d.at_stereo(beside, rig.camera.unproject(beside), 7.6, fb));   // the pole's are all on one side
   EXPECT_FALSE(d.at_stereo(beside, rig.camera.unproject(beside), 12.0, fb));  // nothing within a pixel of 12 m
   // On the pole.
   const Eigen::Vector2d on(563, 150);
