@@ -135,6 +135,15 @@ TEST_F(FusionHost, AWriteErrorNamesTheFileAndKeepsTheEarlierOutput) {
   EXPECT_EQ(line, "an earlier run's trajectory");
 }
 
+TEST_F(FusionHost, ADescribeThatThrowsNamesThePlugin) {
+  const auto r = host(std::string("--plugin-path ") + LVIO_TEST_PLUGIN_DIR + " --describe throws_on_describe");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("fusion_host: error: " + std::string(LVIO_TEST_PLUGIN_DIR) +
+                          "/liblvio_throws_on_describe.so: describe() failed: spec table is broken"),
+            std::string::npos)
+      << r.output;
+}
+
 TEST_F(FusionHost, DescribePrintsParametersWithDefaultsAndUnits) {
   const auto r = host("--describe synthetic");
   ASSERT_EQ(r.code, 0) << r.output;

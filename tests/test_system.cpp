@@ -116,6 +116,18 @@ TEST(SystemConfig, ConfigureFailureNamesThePluginFile) {
             std::string::npos);
 }
 
+// Issue 12, defects 2 and 3: a factory that returns nullptr crashed the host; a describe() that throws gave its
+// message with no library named.
+TEST(SystemConfig, AFactoryWithoutAPluginOrADescribeThatThrowsNamesTheLibrary) {
+  const auto null_factory = config_error("sources: {synthetic: {}}\nplugins: {null_factory: {}}\n");
+  EXPECT_NE(null_factory.find("liblvio_null_factory.so: plugins.null_factory: its factory returned no plugin"),
+            std::string::npos)
+      << null_factory;
+  const auto describe = config_error("sources: {synthetic: {}}\nplugins: {throws_on_describe: {}}\n");
+  EXPECT_NE(describe.find("liblvio_throws_on_describe.so: describe() failed: spec table is broken"), std::string::npos)
+      << describe;
+}
+
 TEST(SystemConfig, DatasetNeedsASourceWithAPath) {
   SystemOptions o = options();
   o.dataset = "/data/kitti";

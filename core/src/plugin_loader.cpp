@@ -96,6 +96,16 @@ std::shared_ptr<PluginLibrary> PluginLoader::load_file(const std::string& path) 
   return std::make_shared<PluginLibrary>(path, handle, entry);
 }
 
+PluginSpec PluginLibrary::spec() const {
+  try {
+    return entry_->describe();
+  } catch (const std::exception& e) {
+    throw LoadError(path_ + ": describe() failed: " + e.what());
+  } catch (...) {
+    throw LoadError(path_ + ": describe() failed with an exception that is not a std::exception");
+  }
+}
+
 std::shared_ptr<PluginLibrary> PluginLoader::load(const std::string& name, PluginKind expected) const {
   auto lib = load_file(find(name));
   if (name != lib->entry().name)

@@ -39,6 +39,21 @@ std::shared_ptr<T> keep_library(T* object, std::shared_ptr<PluginLibrary> lib) {
   return std::shared_ptr<T>(object, [lib](T* p) { delete p; });
 }
 
+// The library's factory called for config section `path`; a factory that throws or returns nothing is the
+// library's fault, and the message says which library.
+template <class T>
+std::shared_ptr<T> create(const std::shared_ptr<PluginLibrary>& lib, T* (*factory)(), const std::string& path) {
+  T* object = nullptr;
+  try {
+    object = factory();
+  } catch (const std::exception& e) {
+    throw LoadError(lib->path() + ": " + path + ": creating the " + plugin_kind_name(lib->entry().kind) +
+                    " failed: " + e.what());
+  }
+  if (!object) throw LoadError(lib->path() + ": " + path + ": its factory returned no " + plugin_kind_name(lib->entry().kind));
+  return keep_library(object, lib);
+}
+
 template <class Fn>
 void configuring(const PluginLibrary& lib, const std::string& path, Fn&& fn) {
   try {
@@ -175,9 +190,8 @@ System::System(ConfigNode config, const SystemOptions& options) : config_(std::m
     }
     const Params params = resolve_params(&node, spec.params, path, {"source", "channels"});
     const auto channels = channel_map(section.find("channels"), path + ".channels");
-    configuring(*lib, path, [&] {
-      scheduler_->add_source(instance, keep_library(lib->entry().create_source(), lib), spec, params, channels);
-    });
+    auto source = create(lib, lib->entry().create_source, path);
+    configuring(*lib, path, [&] { scheduler_->add_source(instance, source, spec, params, channels); });
   }
   if (!dataset_used) throw ConfigError("--dataset: no source in this config takes a dataset path");
 
@@ -194,9 +208,8 @@ System::System(ConfigNode config, const SystemOptions& options) : config_(std::m
       const PluginSpec spec = lib->spec();
       const Params params = resolve_params(&section, spec.params, path, {"plugin", "channels"});
       const auto channels = channel_map(section.find("channels"), path + ".channels");
-      configuring(*lib, path, [&] {
-        scheduler_->add_plugin(instance, keep_library(lib->entry().create_plugin(), lib), spec, params, channels);
-      });
+      auto plugin = create(lib, lib->entry().create_plugin, path);
+      configuring(*lib, path, [&] { scheduler_->add_plugin(instance, plugin, spec, params, channels); });
     }
   }
 

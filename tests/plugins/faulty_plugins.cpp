@@ -27,4 +27,24 @@ LVIO_EXPORT_PLUGIN(Throwing, "throws_on_configure")
 LVIO_EXPORT_PLUGIN(Throwing, "someone_else")
 #elif FAULT == 4  // no entry point at all
 extern "C" __attribute__((visibility("default"))) int lvio_not_the_entry() { return 0; }
+#elif FAULT == 5  // the factory returns no plugin
+extern "C" __attribute__((visibility("default"))) const lvio::PluginEntry* lvio_plugin_entry() {
+  static const lvio::PluginEntry e{lvio::kAbiVersion,
+                                   "null_factory",
+                                   lvio::PluginKind::Plugin,
+                                   &Throwing::spec,
+                                   []() -> lvio::Plugin* { return nullptr; },
+                                   nullptr};
+  return &e;
+}
+#elif FAULT == 6  // describe() throws
+extern "C" __attribute__((visibility("default"))) const lvio::PluginEntry* lvio_plugin_entry() {
+  static const lvio::PluginEntry e{lvio::kAbiVersion,
+                                   "throws_on_describe",
+                                   lvio::PluginKind::Plugin,
+                                   []() -> lvio::PluginSpec { throw std::runtime_error("spec table is broken"); },
+                                   []() -> lvio::Plugin* { return new Throwing(); },
+                                   nullptr};
+  return &e;
+}
 #endif

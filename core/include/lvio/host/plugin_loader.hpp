@@ -25,7 +25,8 @@ class PluginLibrary {
 
   const std::string& path() const { return path_; }
   const PluginEntry& entry() const { return *entry_; }
-  PluginSpec spec() const { return entry_->describe(); }
+  // The plugin's describe(); throws LoadError naming the library when that throws.
+  PluginSpec spec() const;
 
  private:
   std::string path_;
