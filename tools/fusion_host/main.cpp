@@ -72,7 +72,11 @@ int run(const lvio::host::CommandLine& cl) {
   if (warnings) std::printf("%lld warnings (see summary.json)\n", static_cast<long long>(warnings));
   std::printf("outputs in %s: trajectory.tum trajectory.kitti trajectory.euroc.csv timing.json summary.json\n",
               fs::absolute(cl.output).lexically_normal().c_str());
-  if (stats.frames == 0) return fail("no frame pose was produced; check that the plugins subscribe to the data", 3);
+  if (stats.frames == 0)
+    return fail(std::string("no frame pose was produced; ") +
+                    (warnings ? "the warnings above say what was missing or skipped"
+                              : "check that the plugins subscribe to the data"),
+                3);
   return 0;
 }
 

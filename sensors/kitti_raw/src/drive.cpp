@@ -20,14 +20,35 @@ namespace {
 constexpr double kStereoPairTolerance = 0.010;  // s, left/right stamps of one extract-layout pair
 constexpr double kExtractMinRate = 30.0;        // Hz: OXTS faster than this is the 100 Hz extract layout
 
-bool has_stream(const std::string& folder) {
-  return fs::is_directory(folder + "/data") && fs::is_regular_file(folder + "/timestamps.txt");
+std::size_t files_in(const std::string& folder) {
+  std::error_code ec;
+  std::size_t n = 0;
+  for (const auto& e : fs::directory_iterator(folder, ec))
+    if (e.is_regular_file()) ++n;
+  return n;
+}
+
+// A stream is its data/ folder and its timestamps.txt; data without stamps (a missing or empty file) is named, since
+// the stream is then off and a run that needs it would only say that nothing came.
+bool has_stream(const std::string& folder, Diagnostics& diag) {
+  if (!fs::is_directory(folder + "/data")) return false;
+  const std::string stamps = folder + "/timestamps.txt";
+  const char* problem = !fs::is_regular_file(stamps) ? "missing" : fs::file_size(stamps) == 0 ? "empty" : nullptr;
+  if (!problem) return true;
+  diag.warn("timestamp", stamps + ": " + problem + ", though data/ holds " + std::to_string(files_in(folder + "/data")) +
+                             " files; the stream " + fs::path(folder).filename().string() + " is off");
+  return false;
 }
 
 // Frames whose stamp parsed and is later than the previous kept one; the others are warned about.
 Frames read_frames(const std::string& file, Diagnostics& diag) {
   const StampFile f = read_stamp_file(file);
   for (const auto& e : f.errors) diag.warn("timestamp", e + "; frame skipped");
+  const std::size_t files = files_in(fs::path(file).parent_path().string() + "/data");
+  if (files > f.stamps.size())
+    diag.warn("timestamp", file + ": " + std::to_string(f.stamps.size()) + " stamps for " + std::to_string(files) +
+                               " files in data/; the last " + std::to_string(files - f.stamps.size()) +
+                               " are not read");
   Frames out;
   for (std::size_t i = 0; i < f.stamps.size(); ++i) {
     if (!f.stamps[i]) continue;
@@ -189,8 +210,8 @@ Drive scan_drive(const std::string& path, const std::string& layout, Diagnostics
   sensors::require_directory(path, "KITTI raw drive folder");
   Drive d;
   d.path = path;
-  const bool stereo = has_stream(path + "/image_00"), right = has_stream(path + "/image_01");
-  const bool velodyne = has_stream(path + "/velodyne_points"), oxts = has_stream(path + "/oxts");
+  const bool stereo = has_stream(path + "/image_00", diag), right = has_stream(path + "/image_01", diag);
+  const bool velodyne = has_stream(path + "/velodyne_points", diag), oxts = has_stream(path + "/oxts", diag);
   if (!stereo && !velodyne && !oxts)
     throw DatasetError(path +
                        ": no KITTI raw stream found (image_00 + image_01, velodyne_points or oxts, each with "
@@ -217,7 +238,7 @@ Drive scan_drive(const std::string& path, const std::string& layout, Diagnostics
   disagree(by_name, "the folder name");
   if (stereo && right) d.stereo = scan_stereo(path, d.layout, diag);
   if (velodyne) d.velodyne = scan_velodyne(path + "/velodyne_points", diag);
-  if (has_stream(path + "/gps")) d.gnss = scan_gnss(path + "/gps", diag);
+  if (has_stream(path + "/gps", diag)) d.gnss = scan_gnss(path + "/gps", diag);
   return d;
 }
 

@@ -123,5 +123,28 @@ TEST(KittiBadInput, BrokenFramesAreSkippedWithWarningsNamingTheFile) {
   EXPECT_NE(run->warning("ground_truth").find((drive / "image_00/data/0000000001.png").string()), std::string::npos);
 }
 
+// Issue 12, defects 5 and 6: a missing or empty image_00/timestamps.txt left the run to say only that no frame
+// pose came; a short one dropped the frames past its end silently.
+TEST(KittiBadInput, MissingEmptyOrShortTimestampsAreNamed) {
+  LVIO_REQUIRE_DATA(kDrive13);
+  TempDir root("stamps");
+  const fs::path drive = make_small_drive(root);
+  const fs::path stamps = drive / "image_00/timestamps.txt";
+  const std::string all = head(stamps, 3);
+  fs::remove(stamps);
+  EXPECT_EQ(configure(drive.string())->warning("timestamp"),
+            "source: " + stamps.string() + ": missing, though data/ holds 3 files; the stream image_00 is off");
+  write_text(stamps, "");
+  auto empty = configure(drive.string());
+  EXPECT_EQ(empty->warning("timestamp"),
+            "source: " + stamps.string() + ": empty, though data/ holds 3 files; the stream image_00 is off");
+  EXPECT_TRUE(of_type<StereoImages>(empty->drain(), "stereo").empty());
+  write_text(stamps, all.substr(0, all.rfind('\n', all.size() - 2) + 1));  // the first two lines
+  auto short_run = configure(drive.string());
+  EXPECT_EQ(short_run->warning("timestamp"),
+            "source: " + stamps.string() + ": 2 stamps for 3 files in data/; the last 1 are not read");
+  EXPECT_EQ(of_type<StereoImages>(short_run->drain(), "stereo").size(), 2u);
+}
+
 }  // namespace
 }  // namespace lvio::kitti_raw::test
