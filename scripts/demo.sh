@@ -17,7 +17,7 @@ if [[ ! -f "$data/kitti_odometry/poses/00.txt" ]]; then
 fi
 rm -rf "$out"
 echo "demo: simulating $frames frames of $trajectory into $out/sim"
-"$bin/fusion_sim" --out "$out/sim" --trajectory "$trajectory" --frames "$frames" --data-dir "$data" --quiet
+"$bin/fusion_sim" --out "$out/sim" --trajectory "$trajectory" --frames "$frames" --data-dir "$data" --quiet --force
 drive=$(ls -d "$out"/sim/*/*_drive_*_extract | head -n 1)
 "$bin/fusion_host" "$root/configs/demo.yaml" --dataset "$drive" --output "$out/run"
 "$bin/fusion_eval" "$out/sim/ground_truth.tum" "$out/run/trajectory.tum" --plot "$out/run/trajectory.png" \

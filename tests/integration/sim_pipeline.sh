@@ -5,7 +5,7 @@
 set -euo pipefail
 bin="$1" src="$2" work="$3"
 rm -rf "$work" && mkdir -p "$work"
-"$bin/fusion_sim" --out "$work/sim" --trajectory loop --frames 60 --quiet
+"$bin/fusion_sim" --out "$work/sim" --trajectory loop --frames 60 --quiet --force
 drive=$(ls -d "$work"/sim/*/*_drive_*_extract | head -n 1)
 "$bin/fusion_host" "$src/configs/demo.yaml" --dataset "$drive" --output "$work/run" --quiet
 score() {  # score GT EST ALIGN FIELD... -> prints the value

@@ -74,6 +74,7 @@ std::string usage() {
        "  --gps-outlier-size M      largest outlier jump (m; jumps are 5 m to this)         [default 30]\n"
        "\n"
        "  --quiet                   no progress output\n"
+       "  --force                   replace the drive folder if it is not empty (refused otherwise)\n"
        "  -h, --help                this text\n";
   return u.str();
 }
@@ -241,6 +242,8 @@ SimOptions parse_options(int argc, const char* const* argv) {
       if (o.gps.outlier_max < 5) throw UsageError(a + ": must be >= 5 m");
     } else if (a == "--quiet") {
       o.quiet = true;
+    } else if (a == "--force") {
+      o.force = true;
     } else {
       throw UsageError("unknown argument '" + a + "' (see --help)");
     }

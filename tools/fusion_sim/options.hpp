@@ -45,6 +45,7 @@ struct SimOptions {
   Geodetic origin{49.0069, 8.4037, 115.0};  // Karlsruhe
   double heading_deg = 0;                   // local x axis, degrees counter-clockwise from east
   bool quiet = false;
+  bool force = false;  // replace a drive folder that is not empty
   bool help = false;
 
   std::vector<Span> drops_of(const std::string& sensor) const;

@@ -109,6 +109,18 @@ SimResult run_simulation(const SimOptions& o, std::ostream& log) {
         << f.position_max << "), angle rms " << f.angle_rms << " rad (max " << f.angle_max << ")\n";
   }
 
+  // A drive written over another one would mix the two runs' frames.
+  const DriveLayout layout{o.out, o.date, o.drive};
+  {
+    std::error_code ec;
+    if (fs::exists(layout.drive_dir()) && !fs::is_empty(layout.drive_dir(), ec)) {
+      if (!o.force)
+        throw std::runtime_error(layout.drive_dir() +
+                                 ": not empty (an earlier drive?); give --force to replace it, or another --out");
+      fs::remove_all(layout.drive_dir());
+    }
+  }
+
   // The town.
   TownOptions town;
   town.seed = o.seed;
@@ -124,7 +136,6 @@ SimResult run_simulation(const SimOptions& o, std::ostream& log) {
         << " hedges, " << world->stats.corridor_walls << " corridor wall pieces, " << world->stats.ground_tiles
         << " ground tiles in " << res.seconds_scene << " s\n";
 
-  DriveLayout layout{o.out, o.date, o.drive};
   make_layout_dirs(layout);
   write_calibration(layout, rig);
   res.drive_dir = layout.drive_dir();

@@ -1,6 +1,7 @@
 #include "lvio/kitti_raw/calibration.hpp"
 
 #include <Eigen/SVD>
+#include <cmath>
 #include <map>
 
 #include "lvio/kitti_raw/velodyne.hpp"
@@ -31,6 +32,9 @@ class KeyFile {
     auto v = sensors::parse_numbers(it->second.first, where);
     if (v.size() != count)
       throw DatasetError(where + ": expected " + std::to_string(count) + " numbers, got " + std::to_string(v.size()));
+    for (std::size_t k = 0; k < v.size(); ++k)
+      if (!std::isfinite(v[k]))
+        throw DatasetError(where + ": value " + std::to_string(k + 1) + " is not a finite number");
     return v;
   }
   template <int R, int C>

@@ -79,6 +79,20 @@ TEST(KittiBadInput, MissingOrIncompleteCalibrationIsOneLineErrorNamingTheFile) {
   } catch (const sensors::DatasetError& e) {
     EXPECT_EQ(std::string(e.what()), (root / "calib_cam_to_cam.txt").string() + ": key 'P_rect_01' not found");
   }
+  // Issue 12, defect 4: a NaN in P_rect_00 made a run that never initialized and still "succeeded".
+  std::string nan = head(fs::path(lvio::test::data_path(kDay)) / "calib_cam_to_cam.txt", 100);
+  const std::size_t at = nan.find("P_rect_00: ") + 11;
+  nan.replace(at, nan.find(' ', at) - at, "nan");  // fx
+  write_text(root / "calib_cam_to_cam.txt", nan);
+  try {
+    configure(drive);
+    FAIL() << "no error for a NaN in P_rect_00";
+  } catch (const sensors::DatasetError& e) {
+    EXPECT_TRUE(one_line(e.what()));
+    EXPECT_NE(std::string(e.what()).find("calib_cam_to_cam.txt:"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(": P_rect_00: value "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(" is not a finite number"), std::string::npos) << e.what();
+  }
 }
 
 TEST(KittiBadInput, BrokenFramesAreSkippedWithWarningsNamingTheFile) {

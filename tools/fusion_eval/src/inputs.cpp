@@ -28,6 +28,12 @@ Trajectory load_trajectory(const std::string& path, const std::string& times_pat
     throw EvalError(e.what());
   }
   if (t.poses.empty()) throw EvalError(path + ": no pose in the file");
+  std::vector<StampedPose> kept;
+  kept.reserve(t.poses.size());
+  for (const StampedPose& p : t.poses)
+    if (kept.empty() || p.stamp != kept.back().stamp) kept.push_back(p);
+  t.duplicates_dropped = t.poses.size() - kept.size();
+  t.poses = std::move(kept);
   const std::size_t bad = first_unordered_stamp(t.poses);
   if (bad != t.poses.size())
     throw EvalError(

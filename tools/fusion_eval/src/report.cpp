@@ -47,6 +47,10 @@ std::string format_table(const EvalResult& r, const EvalOptions& o) {
   out += fmt::format("  {:<14}{} ({}, {}), {} poses, {:.3f} m matched path (aligned)\n", "estimate", r.est.path,
                      trajectory_format_name(r.est.format), stamps_source(r.est, o.est_times), r.est.poses.size(),
                      r.est_path_length_m);
+  for (const Trajectory* t : {&r.gt, &r.est})
+    if (t->duplicates_dropped)
+      out += fmt::format("  {:<14}{}: {} pose{} with the stamp of the pose before dropped, the first of each kept\n",
+                         "note", t->path, t->duplicates_dropped, t->duplicates_dropped == 1 ? "" : "s");
   const std::size_t shorter = std::min(r.gt.poses.size(), r.est.poses.size());
   if (a.method == Association::Method::Timestamp)
     out += fmt::format("  {:<14}by time stamp, |dt| <= {} s: {} pairs ({:.1f}% of the shorter file's {} poses)\n",
@@ -107,6 +111,7 @@ nlohmann::json to_json(const EvalResult& r, const EvalOptions& o) {
                     {"translation", {t.x(), t.y(), t.z()}},
                     {"scale", r.alignment.scale}};
   j["path_length_m"] = {{"ground_truth", r.gt_path_length_m}, {"estimate", r.est_path_length_m}};
+  j["duplicate_stamps_dropped"] = {{"ground_truth", r.gt.duplicates_dropped}, {"estimate", r.est.duplicates_dropped}};
   j["ape"] = {{"translation_m", stats_json(r.ape_stats)}};
   j["rpe"] = {{"delta", o.rpe.delta},
               {"unit", delta_unit_name(o.rpe.unit)},

@@ -97,6 +97,29 @@ TEST_F(FusionEvalCli, MismatchedStampsFail) {
                         "time stamps must increase");
 }
 
+// Issue 12, defect 12: a ground truth with a duplicated stamp (TUM RGB-D fr2/desk has one) is evaluated, as evo
+// does, with the first of the two kept and the count said.
+TEST_F(FusionEvalCli, ExactDuplicateStampsAreDroppedAndCounted) {
+  std::vector<StampedPose> dup = gt_;
+  dup.insert(dup.begin() + 10, dup[10]);
+  dup[10].pose.translation().x() += 0.5;  // the first of the two is kept
+  dup.insert(dup.begin() + 20, dup[20]);
+  write_tum(dir_.path("dup.tum"), dup);
+  const auto table = eval({dir_.path("dup.tum"), est_tum_});
+  ASSERT_EQ(table.exit_code, 0) << table.err;
+  EXPECT_NE(table.out.find("2 poses with the stamp of the pose before dropped, the first of each kept"),
+            std::string::npos)
+      << table.out;
+  const auto js = eval({dir_.path("dup.tum"), est_tum_, "--json"});
+  ASSERT_EQ(js.exit_code, 0) << js.err;
+  const auto j = nlohmann::json::parse(js.out);
+  EXPECT_EQ(j["duplicate_stamps_dropped"]["ground_truth"], 2);
+  EXPECT_EQ(j["duplicate_stamps_dropped"]["estimate"], 0);
+  EXPECT_EQ(j["association"]["pairs"], 1200);
+  // The kept pose of the first pair is the displaced one: the error there is 0.5 m, well above the others'.
+  EXPECT_GT(j["ape"]["translation_m"]["max"].get<double>(), 0.4);
+}
+
 TEST_F(FusionEvalCli, MalformedFilesFail) {
   const std::string empty = dir_.write("empty.tum", "");
   expect_one_line_error(eval({gt_tum_, empty}), gt_tum_, empty, "empty");

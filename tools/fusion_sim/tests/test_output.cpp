@@ -197,6 +197,28 @@ TEST(Output, TheSameSeedGivesTheSameBytesWhateverTheThreads) {
   EXPECT_NE(fa.at(bin), fc.at(bin));
 }
 
+// Issue 12, defect 9: a drive written over an earlier one left the old frames beside the new ones.
+TEST(Output, AnEarlierDriveIsRefusedUnlessForcedAndThenReplaced) {
+  const std::string args = "--trajectory loop --frames 8 --lidar-azimuth-step 0.5 --quiet";
+  const test::RunResult first = test::run_sim(args, "over");
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  const std::string images = first.dir + "/2011_09_26/2011_09_26_drive_9001_extract/image_00/data";
+  const auto count = [&] {
+    return std::distance(std::filesystem::directory_iterator(images), std::filesystem::directory_iterator{});
+  };
+  ASSERT_EQ(count(), 8);
+  const test::RunResult refused = test::run_sim("--trajectory loop --frames 4 --quiet", "over");
+  EXPECT_EQ(refused.exit_code, 1);
+  EXPECT_EQ(std::count(refused.output.begin(), refused.output.end(), '\n'), 1) << refused.output;
+  EXPECT_NE(refused.output.find("2011_09_26_drive_9001_extract: not empty (an earlier drive?); give --force"),
+            std::string::npos)
+      << refused.output;
+  EXPECT_EQ(count(), 8);
+  const test::RunResult forced = test::run_sim(args + " --frames 4 --force", "over");
+  ASSERT_EQ(forced.exit_code, 0) << forced.output;
+  EXPECT_EQ(count(), 4);
+}
+
 TEST(CommandLine, BadArgumentsGiveAOneLineError) {
   const std::vector<std::string> bad = {"--frames abc --out x",        "--frames 1 --out x",
                                         "--drop camera:5 --out x",     "--drop radar:1:2 --out x",
@@ -232,7 +254,8 @@ TEST(CommandLine, HelpGivesEveryOptionADefault) {
   }
   int options = 0;
   for (const std::string& b : blocks) {
-    if (b.rfind("  --out", 0) == 0 || b.rfind("  --quiet", 0) == 0 || b.rfind("  -h", 0) == 0)
+    if (b.rfind("  --out", 0) == 0 || b.rfind("  --quiet", 0) == 0 || b.rfind("  --force", 0) == 0 ||
+        b.rfind("  -h", 0) == 0)
       continue;
     ++options;
     EXPECT_NE(b.find("[default"), std::string::npos) << b;
