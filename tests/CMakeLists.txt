@@ -1,6 +1,6 @@
 # Faulty plugins live in their own folder so they never shadow real ones.
 set(LVIO_TEST_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/test_plugins)
-set(_faults wrong_abi throws_on_configure misnamed no_entry null_factory throws_on_describe)
+set(_faults wrong_abi throws_on_configure misnamed no_entry null_factory throws_on_describe frames_only)
 set(_i 1)
 foreach(name ${_faults})
   add_library(lvio_${name} MODULE plugins/faulty_plugins.cpp)

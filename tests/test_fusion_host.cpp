@@ -135,6 +135,17 @@ TEST_F(FusionHost, AWriteErrorNamesTheFileAndKeepsTheEarlierOutput) {
   EXPECT_EQ(line, "an earlier run's trajectory");
 }
 
+// Issue 12, defect 4: a tracker that never initialized gave exit 0 with identity poses and no keyframe.
+TEST_F(FusionHost, FramesWithoutAnyKeyframeFailTheRun) {
+  fs::create_directories(out_);
+  { std::ofstream(out_ / "frames_only.yaml") << "sources: {synthetic: {duration: 5}}\nplugins: {frames_only: {}}\n"; }
+  const auto r = host((out_ / "frames_only.yaml").string() + " --quiet --plugin-path " + LVIO_TEST_PLUGIN_DIR +
+                      " --output " + (out_ / "run").string());
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_NE(r.output.find("frame poses but no keyframe, so the trajectory is not an estimate"), std::string::npos)
+      << r.output;
+}
+
 TEST_F(FusionHost, ADescribeThatThrowsNamesThePlugin) {
   const auto r = host(std::string("--plugin-path ") + LVIO_TEST_PLUGIN_DIR + " --describe throws_on_describe");
   EXPECT_EQ(r.code, 2);

@@ -47,4 +47,21 @@ extern "C" __attribute__((visibility("default"))) const lvio::PluginEntry* lvio_
                                    nullptr};
   return &e;
 }
+#elif FAULT == 7  // reports a frame pose per odometry message and never makes a keyframe (a tracker that never
+                  // initializes)
+namespace {
+class FramesOnly final : public lvio::Plugin {
+ public:
+  static lvio::PluginSpec spec() {
+    lvio::PluginSpec s;
+    s.channels = {{"odom", "custom:lvio.odometry_increment", "any stream with a frame rate"}};
+    return s;
+  }
+  void configure(lvio::PluginContext& ctx, const lvio::Params&) override {
+    ctx.subscribe(ctx.channel("odom"),
+                  [&ctx](const lvio::Measurement& m) { ctx.report_frame_pose(m.stamp, Eigen::Isometry3d::Identity()); });
+  }
+};
+}  // namespace
+LVIO_EXPORT_PLUGIN(FramesOnly, "frames_only")
 #endif

@@ -72,10 +72,14 @@ int run(const lvio::host::CommandLine& cl) {
   if (warnings) std::printf("%lld warnings (see summary.json)\n", static_cast<long long>(warnings));
   std::printf("outputs in %s: trajectory.tum trajectory.kitti trajectory.euroc.csv timing.json summary.json\n",
               fs::absolute(cl.output).lexically_normal().c_str());
+  const char* why = warnings ? "the warnings above say what was missing or skipped" : nullptr;
   if (stats.frames == 0)
-    return fail(std::string("no frame pose was produced; ") +
-                    (warnings ? "the warnings above say what was missing or skipped"
-                              : "check that the plugins subscribe to the data"),
+    return fail(std::string("no frame pose was produced; ") + (why ? why : "check that the plugins subscribe to the data"),
+                3);
+  // Frames without a keyframe are a tracker's guesses that no solve ever checked (one that never initialized).
+  if (stats.keyframes == 0)
+    return fail(std::to_string(stats.frames) + " frame poses but no keyframe, so the trajectory is not an estimate; " +
+                    (why ? why : "check that a plugin makes keyframes"),
                 3);
   return 0;
 }

@@ -77,6 +77,12 @@ TEST(TrackingLoss, AnEmptyWorldNeverInitializesButReportsPoses) {
   EXPECT_EQ(h.graph().keyframe_count(), 0u) << "no keyframe without landmarks";
   EXPECT_EQ(h.frame_poses.size(), 5u);
   EXPECT_GE(h.diagnostics().counters()["restart_failed"], 5);
+  // A tracker that keeps failing to start says so (issue 12, defect 4): its texture_poor episode is open.
+  EXPECT_EQ(h.diagnostics().health(), Health::Degraded);
+  const auto episodes = h.diagnostics().episodes();
+  ASSERT_EQ(episodes.size(), 1u);
+  EXPECT_EQ(episodes[0].kind, "texture_poor");
+  EXPECT_TRUE(episodes[0].open);
 }
 
 }  // namespace
