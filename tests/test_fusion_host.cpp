@@ -1,6 +1,11 @@
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
+
+#include <chrono>
+#include <thread>
 
 #include <array>
 #include <cstdio>
@@ -144,6 +149,34 @@ TEST_F(FusionHost, FramesWithoutAnyKeyframeFailTheRun) {
   EXPECT_EQ(r.code, 3) << r.output;
   EXPECT_NE(r.output.find("frame poses but no keyframe, so the trajectory is not an estimate"), std::string::npos)
       << r.output;
+}
+
+// Issue 12, defect 8: SIGINT killed the run at once with nothing written. Now the first one ends the run where it
+// is and the outputs cover what was read.
+TEST_F(FusionHost, AnInterruptWritesTheOutputsForWhatWasRead) {
+  const std::string out = out_.string();
+  std::vector<std::string> args = {LVIO_FUSION_HOST, demo_, "--rate", "1", "--quiet", "--output", out};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, LVIO_FUSION_HOST, nullptr, nullptr, argv.data(), environ), 0);
+  std::this_thread::sleep_for(std::chrono::seconds(2));  // 60 s of data at real time: about 2 s of it is read
+  kill(pid, SIGINT);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  const auto summary = nlohmann::json::parse(std::ifstream(out_ / "summary.json"));
+  EXPECT_EQ(summary["interrupted"], true);
+  const std::size_t frames = summary["frames"];
+  EXPECT_GT(frames, 5u);
+  EXPECT_LT(frames, 300u);
+  std::ifstream tum(out_ / "trajectory.tum");
+  std::size_t lines = 0;
+  for (std::string l; std::getline(tum, l);) ++lines;
+  EXPECT_EQ(lines, frames);
+  EXPECT_FALSE(fs::exists(out_ / "trajectory.tum.partial"));
 }
 
 TEST_F(FusionHost, ADescribeThatThrowsNamesThePlugin) {

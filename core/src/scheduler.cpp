@@ -5,6 +5,7 @@
 // every plugin.
 #include "lvio/host/scheduler.hpp"
 
+#include <atomic>
 #include <mutex>
 #include <set>
 
@@ -222,7 +223,9 @@ struct Scheduler::Impl final : SlotHost {
     running_ = true;
     const auto wall_start = Clock::now();
     executor->start(raw);
-    while (MeasurementPtr m = merger.next()) {
+    while (!stop_requested.load(std::memory_order_relaxed)) {
+      MeasurementPtr m = merger.next();
+      if (!m) break;
       if (stats.measurements++ == 0) stats.first_stamp = m->stamp;
       stats.last_stamp = m->stamp;
       dispatch(m, true, executor->pace(m->stamp));
@@ -240,6 +243,7 @@ struct Scheduler::Impl final : SlotHost {
     executor->quiesce();
     executor->stop();
 
+    stats.interrupted = stop_requested.load();
     stats.rejected = merger.rejected();
     stats.dropped = executor->dropped();
     stats.late = executor->late();
@@ -270,6 +274,7 @@ struct Scheduler::Impl final : SlotHost {
   RunStats stats;
   std::mutex stats_mutex;
   bool running_ = false;
+  std::atomic<bool> stop_requested{false};
   mutable std::mutex predictor_m;
   std::shared_ptr<const PosePredictor> predictor;
   PluginSlot* predictor_slot = nullptr;  // whose predictor it is
@@ -303,6 +308,8 @@ void Scheduler::add_plugin(const std::string& instance, std::shared_ptr<Plugin> 
 }
 
 RunStats Scheduler::run(const Progress& progress) { return impl_->run(progress); }
+
+void Scheduler::request_stop() { impl_->stop_requested.store(true); }
 std::optional<std::size_t> Scheduler::expected_frames() const { return impl_->merger.expected_frames(); }
 std::vector<StampedPose> Scheduler::ground_truth() const { return impl_->merger.ground_truth(); }
 const TimingTable& Scheduler::timings() const { return impl_->timings; }

@@ -5,6 +5,10 @@
 #include <malloc.h>
 #endif
 
+#include <signal.h>
+#include <unistd.h>
+
+#include <atomic>
 #include <cstdio>
 #include <filesystem>
 
@@ -29,6 +33,27 @@ int describe(const lvio::host::CommandLine& cl) {
   return 0;
 }
 
+// The first SIGINT ends the run as if the data had ended, so that everything read so far is processed and written
+// (summary.json says "interrupted"); the second quits at once.
+std::atomic<lvio::Scheduler*> g_running{nullptr};
+std::atomic<int> g_interrupts{0};
+
+extern "C" void on_interrupt(int) {
+  if (g_interrupts.fetch_add(1) > 0) _exit(130);
+  if (lvio::Scheduler* s = g_running.load()) s->request_stop();
+  static const char kMessage[] =
+      "\nfusion_host: interrupted: finishing what was read and writing the outputs (interrupt again to quit now)\n";
+  [[maybe_unused]] const auto n = write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
+}
+
+void stop_on_interrupt(lvio::Scheduler* s) {
+  g_running.store(s);
+  struct sigaction a {};
+  a.sa_handler = s ? on_interrupt : SIG_DFL;
+  sigemptyset(&a.sa_mask);
+  sigaction(SIGINT, &a, nullptr);
+}
+
 int run(const lvio::host::CommandLine& cl) {
   lvio::ConfigNode config = lvio::load_config_file(cl.config);
   for (const auto& o : cl.overrides) lvio::apply_override(config, o);
@@ -49,6 +74,7 @@ int run(const lvio::host::CommandLine& cl) {
   if (ec || !fs::is_directory(cl.output)) return fail(cl.output + ": cannot create output folder: " + ec.message());
 
   lvio::host::ProgressBar bar(system.scheduler().expected_frames(), !cl.quiet);
+  stop_on_interrupt(&system.scheduler());
   const lvio::RunStats stats = system.scheduler().run([&](std::size_t frames, lvio::Timestamp) { bar.update(frames); });
   bar.finish(stats.frames);
 
@@ -73,6 +99,12 @@ int run(const lvio::host::CommandLine& cl) {
   std::printf("outputs in %s: trajectory.tum trajectory.kitti trajectory.euroc.csv timing.json summary.json\n",
               fs::absolute(cl.output).lexically_normal().c_str());
   const char* why = warnings ? "the warnings above say what was missing or skipped" : nullptr;
+  stop_on_interrupt(nullptr);  // from here, an interrupt ends the process; the outputs are complete files
+  if (stats.interrupted) {
+    std::printf("interrupted at t=%.3f s of the data: the outputs cover what was read until then\n",
+                lvio::to_seconds(stats.last_stamp));
+    return 130;
+  }
   if (stats.frames == 0)
     return fail(std::string("no frame pose was produced; ") + (why ? why : "check that the plugins subscribe to the data"),
                 3);

@@ -121,6 +121,7 @@ void write_outputs(const std::string& dir, const std::string& config_path, Syste
   summary["config_digest"] = system.config_digest();
   summary["mode"] = settings.deterministic ? "deterministic" : (settings.rate > 0 ? "realtime" : "max");
   if (!settings.deterministic && settings.rate > 0) summary["rate"] = settings.rate;
+  summary["interrupted"] = stats.interrupted;  // by SIGINT: the outputs cover the data read until then
   summary["frames"] = stats.frames;
   // Frames no plugin measured (the trajectory's plugin had no input): the pose predictor's, so not a measurement.
   nlohmann::json predicted = nlohmann::json::array();

@@ -51,6 +51,7 @@ struct RunStats {
   double realtime_factor = 0;  // data duration / wall time
   std::vector<StampedPose> trajectory;
   std::vector<PredictedSpan> predicted;  // which of its frames were predicted
+  bool interrupted = false;              // request_stop() ended the run before the sources did
 };
 
 class Scheduler {
@@ -71,6 +72,9 @@ class Scheduler {
   // Called from the dispatching thread after each measurement.
   using Progress = std::function<void(std::size_t frames, Timestamp stamp)>;
   RunStats run(const Progress& progress = {});
+  // Ends run() early, as if the sources had ended: the measurements already dispatched are handled, the plugins
+  // finish, and the run's results are complete for them. Safe from any thread and from a signal handler.
+  void request_stop();
 
   std::optional<std::size_t> expected_frames() const;
   std::vector<StampedPose> ground_truth() const;
