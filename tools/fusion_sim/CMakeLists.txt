@@ -22,7 +22,7 @@ target_include_directories(lvio_fusion_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # --trajectory kittiNN looks here unless --data-dir or $LVIO_DATA_DIR says otherwise.
 set_source_files_properties(simulator.cpp PROPERTIES COMPILE_DEFINITIONS
   LVIO_SIM_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
-target_link_libraries(lvio_fusion_sim PUBLIC lvio::core Eigen3::Eigen Threads::Threads
+target_link_libraries(lvio_fusion_sim PUBLIC lvio::core lvio_kitti_raw_reader Eigen3::Eigen Threads::Threads
                       opencv_core opencv_imgproc opencv_imgcodecs PRIVATE nlohmann_json::nlohmann_json)
 
 add_executable(fusion_sim main.cpp)

@@ -17,6 +17,7 @@
 #include "imu.hpp"
 #include "kitti_writer.hpp"
 #include "lidar.hpp"
+#include "lvio/kitti_raw/drive.hpp"
 #include "lvio/trajectory_io.hpp"
 #include "oxts.hpp"
 #include "renderer.hpp"
@@ -119,6 +120,10 @@ SimResult run_simulation(const SimOptions& o, std::ostream& log) {
                                  ": not empty (an earlier drive?); give --force to replace it, or another --out");
       fs::remove_all(layout.drive_dir());
     }
+    // Until the last file is written the drive is marked, so that an interrupted run is not read as a shorter one.
+    fs::create_directories(layout.drive_dir());
+    write_text(layout.drive_dir() + "/" + kitti_raw::kIncompleteMarker,
+               "fusion_sim is writing this drive, or was interrupted; write it again\n");
   }
 
   // The town.
@@ -281,6 +286,7 @@ SimResult run_simulation(const SimOptions& o, std::ostream& log) {
   write_timestamps(layout.stream_dir("velodyne_points") + "/timestamps.txt", lidar_stamps);
   write_timestamps(layout.stream_dir("velodyne_points") + "/timestamps_start.txt", lidar_start);
   write_timestamps(layout.stream_dir("velodyne_points") + "/timestamps_end.txt", lidar_end);
+  fs::remove(layout.drive_dir() + "/" + kitti_raw::kIncompleteMarker);
 
   res.frames = o.frames;
   res.images = static_cast<int>(cam_stamps.size());

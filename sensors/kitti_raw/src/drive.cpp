@@ -208,6 +208,9 @@ std::optional<Layout> layout_from_name(const std::string& path) {
 
 Drive scan_drive(const std::string& path, const std::string& layout, Diagnostics& diag) {
   sensors::require_directory(path, "KITTI raw drive folder");
+  if (fs::exists(path + "/" + kIncompleteMarker))
+    throw DatasetError(path + ": incomplete drive (" + kIncompleteMarker +
+                       " marker: its writer was interrupted or is still running); write it again");
   Drive d;
   d.path = path;
   const bool stereo = has_stream(path + "/image_00", diag), right = has_stream(path + "/image_01", diag);

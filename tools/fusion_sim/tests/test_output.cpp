@@ -1,13 +1,20 @@
 // The written drive: KITTI raw formats, counts and stamps, drops, determinism, the command line.
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
+#include "lvio/kitti_raw/kitti_raw_source.hpp"
 #include "lvio/trajectory_io.hpp"
+#include "lvio_test/source_harness.hpp"
 #include "oxts.hpp"
 #include "sim_fixture.hpp"
 
@@ -217,6 +224,36 @@ TEST(Output, AnEarlierDriveIsRefusedUnlessForcedAndThenReplaced) {
   const test::RunResult forced = test::run_sim(args + " --frames 4 --force", "over");
   ASSERT_EQ(forced.exit_code, 0) << forced.output;
   EXPECT_EQ(count(), 4);
+}
+
+// Issue 12, defect 10: an interrupted fusion_sim left a drive that read as a shorter one. The drive is marked until
+// its last file is written, and the KITTI raw reader refuses a marked drive.
+TEST(Output, AnInterruptedDriveIsMarkedAndRefused) {
+  const test::RunResult done = test::run_sim("--trajectory loop --frames 8 --lidar-azimuth-step 0.5 --quiet", "whole");
+  ASSERT_EQ(done.exit_code, 0) << done.output;
+  const std::string drive = "/2011_09_26/2011_09_26_drive_9001_extract";
+  EXPECT_FALSE(std::filesystem::exists(done.dir + drive + "/INCOMPLETE"));
+
+  const std::string out = test::temp_root() + "/cut";
+  std::vector<std::string> args = {FUSION_SIM_EXE, "--trajectory", "loop", "--frames", "3000", "--quiet", "--out", out};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, FUSION_SIM_EXE, nullptr, nullptr, argv.data(), environ), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  kill(pid, SIGINT);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(std::filesystem::exists(out + drive + "/INCOMPLETE"));
+  lvio::test::SourceHarness harness;
+  kitti_raw::KittiRawSource source;
+  try {
+    harness.configure(source, kitti_raw::KittiRawSource::spec(), "{path: '" + out + drive + "'}");
+    FAIL() << "an interrupted drive was read";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("incomplete drive (INCOMPLETE marker"), std::string::npos) << e.what();
+  }
 }
 
 TEST(CommandLine, BadArgumentsGiveAOneLineError) {

@@ -50,7 +50,11 @@ struct Drive {
   double oxts_rate_hz = 0;  // 1 / median packet interval; 0 without OXTS
 };
 
-// Throws sensors::DatasetError when `path` is not a folder or holds none of the streams. `layout` is "auto",
+// A drive folder holding this file is still being written, or its writer (fusion_sim) was interrupted: it is
+// refused rather than read as a shorter drive.
+inline constexpr const char* kIncompleteMarker = "INCOMPLETE";
+
+// Throws sensors::DatasetError when `path` is not a folder, is marked incomplete or holds none of the streams. `layout` is "auto",
 // "sync" or "extract"; auto decides by the OXTS rate (100 Hz: extract, 10 Hz: sync), else by the folder's name
 // (*_sync, *_extract), else sync. Bad stamps and packets are warned about (naming file and line) and left out.
 Drive scan_drive(const std::string& path, const std::string& layout, Diagnostics& diag);
