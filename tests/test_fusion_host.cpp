@@ -161,7 +161,9 @@ TEST_F(FusionHost, AnInterruptWritesTheOutputsForWhatWasRead) {
   argv.push_back(nullptr);
   pid_t pid = 0;
   ASSERT_EQ(posix_spawn(&pid, LVIO_FUSION_HOST, nullptr, nullptr, argv.data(), environ), 0);
-  std::this_thread::sleep_for(std::chrono::seconds(2));  // 60 s of data at real time: about 2 s of it is read
+  // The output folder exists once the run is about to start; 60 s of data at real time: about 1.5 s of it is read.
+  for (int i = 0; i < 200 && !fs::exists(out_); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   kill(pid, SIGINT);
   int status = 0;
   ASSERT_EQ(waitpid(pid, &status, 0), pid);
