@@ -46,13 +46,23 @@ extern "C" void on_interrupt(int) {
   [[maybe_unused]] const auto n = write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
 }
 
-void stop_on_interrupt(lvio::Scheduler* s) {
-  g_running.store(s);
-  struct sigaction a {};
-  a.sa_handler = s ? on_interrupt : SIG_DFL;
-  sigemptyset(&a.sa_mask);
-  sigaction(SIGINT, &a, nullptr);
-}
+// While it lives, an interrupt stops `s`'s run; then the default action is back, before `s` is gone.
+class StopOnInterrupt {
+ public:
+  explicit StopOnInterrupt(lvio::Scheduler& s) { install(&s); }
+  ~StopOnInterrupt() { install(nullptr); }
+  StopOnInterrupt(const StopOnInterrupt&) = delete;
+  StopOnInterrupt& operator=(const StopOnInterrupt&) = delete;
+
+ private:
+  static void install(lvio::Scheduler* s) {
+    g_running.store(s);
+    struct sigaction a {};
+    a.sa_handler = s ? on_interrupt : SIG_DFL;
+    sigemptyset(&a.sa_mask);
+    sigaction(SIGINT, &a, nullptr);
+  }
+};
 
 int run(const lvio::host::CommandLine& cl) {
   lvio::ConfigNode config = lvio::load_config_file(cl.config);
@@ -74,7 +84,7 @@ int run(const lvio::host::CommandLine& cl) {
   if (ec || !fs::is_directory(cl.output)) return fail(cl.output + ": cannot create output folder: " + ec.message());
 
   lvio::host::ProgressBar bar(system.scheduler().expected_frames(), !cl.quiet);
-  stop_on_interrupt(&system.scheduler());
+  const StopOnInterrupt interrupts(system.scheduler());  // also while the outputs are written: they stay whole
   const lvio::RunStats stats = system.scheduler().run([&](std::size_t frames, lvio::Timestamp) { bar.update(frames); });
   bar.finish(stats.frames);
 
@@ -99,7 +109,6 @@ int run(const lvio::host::CommandLine& cl) {
   std::printf("outputs in %s: trajectory.tum trajectory.kitti trajectory.euroc.csv timing.json summary.json\n",
               fs::absolute(cl.output).lexically_normal().c_str());
   const char* why = warnings ? "the warnings above say what was missing or skipped" : nullptr;
-  stop_on_interrupt(nullptr);  // from here, an interrupt ends the process; the outputs are complete files
   if (stats.interrupted) {
     std::printf("interrupted at t=%.3f s of the data: the outputs cover what was read until then\n",
                 lvio::to_seconds(stats.last_stamp));
