@@ -132,6 +132,12 @@ SimResult run_simulation(const SimOptions& o, std::ostream& log) {
   town.sequence_start = t0;
   town.texture_poor = o.texture_poor;
   town.lidar_degenerate = o.lidar_degenerate;
+  if (!o.quiet) {
+    // A long drive takes a while to furnish; say what is being built meanwhile.
+    town.progress = [&log, span = t_last - t0, t_start = now()](const char* stage) {
+      log << "fusion_sim: town for a " << span << " s drive: " << stage << " (" << now() - t_start << " s)\n";
+    };
+  }
   const std::unique_ptr<World> world = build_town(traj, rig, t0 - 5.0, t_last + 15.0, town);
   res.town = world->stats;
   res.seconds_scene = now() - t_begin;

@@ -470,9 +470,14 @@ const Texture* make_sign_texture(World& w) {
 
 std::unique_ptr<World> build_town(const Trajectory& traj, const Rig& rig, double t_from, double t_to,
                                   const TownOptions& opt) {
+  const auto stage = [&](const char* name) {
+    if (opt.progress) opt.progress(name);
+  };
   auto world = std::make_unique<World>();
   World& w = *world;
+  stage("textures");
   w.lib = make_texture_library(opt.seed);
+  stage("route");
   w.route = RouteIndex(sample_route(traj, rig, t_from, t_to));
   Eigen::Vector2d lo = w.route.points().front().position.head<2>(), hi = lo;
   for (const RoutePoint& p : w.route.points()) {
@@ -480,16 +485,21 @@ std::unique_ptr<World> build_town(const Trajectory& traj, const Rig& rig, double
     hi = hi.cwiseMax(p.position.head<2>());
   }
   TownBuilder b{w, opt, opt.street, Occupancy(lo.array() - 60.0, hi.array() + 60.0)};
+  stage("buildings");
   b.corridor_walls();
   Rng left(stream_seed(opt.seed, Stream::Scene, 1)), right(stream_seed(opt.seed, Stream::Scene, 2));
   b.buildings(+1, left);
   b.buildings(-1, right);
+  stage("trees");
   Rng tl(stream_seed(opt.seed, Stream::Scene, 3)), tr(stream_seed(opt.seed, Stream::Scene, 4));
   b.trees(+1, tl);
   b.trees(-1, tr);
+  stage("street furniture");
   Rng fr(stream_seed(opt.seed, Stream::Scene, 5));
   b.street_furniture(fr, make_sign_texture(w));
+  stage("ground");
   add_ground(w, opt);
+  stage("scene index");
   w.scene.build_grid(4.0);
   return world;
 }

@@ -2,6 +2,7 @@
 // The procedural town around the route: a street along the trajectory (asphalt, lane markings, curbs, paved
 // sidewalks, grass beyond), building blocks with textured facades on both sides, trees, street lamps and signs,
 // all from the seed. Scenario spans turn stretches texture-poor or into a lidar-degenerate corridor.
+#include <functional>
 #include <deque>
 #include <memory>
 #include <utility>
@@ -71,6 +72,7 @@ struct TownOptions {
   std::vector<Span> lidar_degenerate;  // spans of the route with a featureless corridor instead of the town
   double ground_reach = 90.0;          // m from the route that the ground extends
   StreetProfile street;
+  std::function<void(const char* stage)> progress;  // told as each stage of the build starts; may be empty
 };
 
 struct TownStats {
