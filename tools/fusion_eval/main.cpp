@@ -2,12 +2,12 @@
 #include <fmt/format.h>
 
 #include <cstdio>
-#include <fstream>
 
 #include "fusion_eval/command_line.hpp"
 #include "fusion_eval/evaluation.hpp"
 #include "fusion_eval/plot.hpp"
 #include "fusion_eval/report.hpp"
+#include "lvio/atomic_file.hpp"
 
 namespace {
 
@@ -18,9 +18,9 @@ int run(const lvio::eval::CommandLine& cl) {
   if (!cl.json || !cl.json_path.empty()) std::fputs(format_table(result, cl.options).c_str(), stdout);
   if (cl.json && cl.json_path.empty()) std::printf("%s\n", json.dump(2).c_str());
   if (!cl.json_path.empty()) {
-    std::ofstream out(cl.json_path);
-    out << json.dump(2) << "\n";
-    if (!out) throw EvalError(cl.json_path + ": cannot write the JSON file");
+    lvio::AtomicFile out(cl.json_path);  // a full disk shows at the flush, which AtomicFile checks
+    out.write(json.dump(2) + "\n");
+    out.commit();
   }
   if (!cl.plot_path.empty()) {
     PlotInput plot;
