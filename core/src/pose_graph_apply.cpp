@@ -10,8 +10,6 @@ namespace lvio {
 namespace {
 using Impl = PoseGraph::Impl;
 const auto node_name = Impl::node_name;
-const auto rotation_of = Impl::rotation_of;
-const auto position_of = Impl::position_of;
 }  // namespace
 
 void Impl::store(KeyframeId id, const Eigen::Isometry3d& T) {

@@ -171,7 +171,9 @@ System::System(ConfigNode config, const SystemOptions& options) : config_(std::m
   if (!sources || !sources->is_map() || sources->entries.empty())
     throw ConfigError(config_.where() + ": sources: expected a map with at least one data source");
   bool dataset_used = options.dataset.empty();
-  for (const auto& [instance, section] : sources->entries) {
+  for (const auto& entry : sources->entries) {
+    const std::string& instance = entry.first;  // a named reference: lambdas below capture it
+    const ConfigNode& section = entry.second;
     const std::string path = "sources." + instance;
     if (!section.is_map() && section.kind != ConfigNode::Kind::Null)
       throw ConfigError(section.where() + ": " + path + ": expected a map");
@@ -199,7 +201,9 @@ System::System(ConfigNode config, const SystemOptions& options) : config_(std::m
   if (const ConfigNode* plugins = config_.find("plugins")) {
     if (!plugins->is_map() && plugins->kind != ConfigNode::Kind::Null)
       throw ConfigError(plugins->where() + ": plugins: expected a map of instance: settings");
-    for (const auto& [instance, section] : plugins->entries) {
+    for (const auto& entry : plugins->entries) {
+      const std::string& instance = entry.first;
+      const ConfigNode& section = entry.second;
       const std::string path = "plugins." + instance;
       if (!section.is_map() && section.kind != ConfigNode::Kind::Null)
         throw ConfigError(section.where() + ": " + path + ": expected a map");
@@ -218,7 +222,9 @@ System::System(ConfigNode config, const SystemOptions& options) : config_(std::m
   if (const ConfigNode* gnode = config_.find("graph")) {
     if (const ConfigNode* families = gnode->find("families")) {
       if (!families->is_map()) throw ConfigError(families->where() + ": graph.families: expected a map");
-      for (const auto& [family, node] : families->entries) {
+      for (const auto& entry : families->entries) {
+        const std::string& family = entry.first;
+        const ConfigNode& node = entry.second;
         const std::string path = "graph.families." + family;
         const bool local = graph_->has_family(family), global = pose_graph_->has_family(family);
         if (!local && !global) {
