@@ -52,6 +52,7 @@ add_library(lvio_rosbag_reader STATIC
   src/calibration_params.cpp
   src/cloud_conversion.cpp
   src/image_conversion.cpp
+  src/decode.cpp
   src/imu_gnss_conversion.cpp
   src/settings.cpp
   src/stamp_order.cpp

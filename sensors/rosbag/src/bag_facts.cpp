@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <map>
 
+#include "lvio/ros1/decode.hpp"
 #include "lvio/sensors/dataset_files.hpp"
 
 namespace lvio::ros1 {
@@ -67,11 +68,14 @@ namespace {
 std::pair<int, int> first_image_size(rosbag::Bag& bag, const std::string& topic) {
   rosbag::View v(bag, rosbag::TopicQuery(topic));
   int tries = 0;
+  std::vector<std::uint8_t> bytes;
   try {
     for (auto it = v.begin(); it != v.end() && tries < 10; ++it, ++tries) {
       try {
-        if (auto img = it->instantiate<sensor_msgs::Image>())
-          return {static_cast<int>(img->width), static_cast<int>(img->height)};
+        sensor_msgs::Image img;
+        std::string error;
+        if (it->getMD5Sum() == ros::message_traits::md5sum<sensor_msgs::Image>() && decode(*it, bytes, img, error))
+          return {static_cast<int>(img.width), static_cast<int>(img.height)};
       } catch (const std::exception&) {
         // A bad frame: the stream skips it with a warning; here the next one is tried.
       }

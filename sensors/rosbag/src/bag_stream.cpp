@@ -1,8 +1,10 @@
 #include "lvio/ros1/bag_stream.hpp"
 
 #include <algorithm>
+#include <boost/make_shared.hpp>
 
 #include "lvio/ros1/conversions.hpp"
+#include "lvio/ros1/decode.hpp"
 #include "lvio/sensors/dataset_files.hpp"
 
 namespace lvio::ros1 {
@@ -85,18 +87,22 @@ boost::shared_ptr<Msg> BagStream::instantiate(const rosbag::MessageInstance& m, 
     skip("type", m.getTopic(), receive, "message type " + m.getDataType() + ", expected " + type, true);
     return nullptr;
   }
-  try {
-    auto msg = m.instantiate<Msg>();
-    if (!msg)
-      skip("type", m.getTopic(), receive,
-           std::string(type) + " with another definition (md5 " + m.getMD5Sum() + ", expected " +
-               ros::message_traits::md5sum<Msg>() + ")",
-           true);
-    return msg;
-  } catch (const std::exception& e) {
-    skip("decode", m.getTopic(), receive, std::string("cannot deserialize ") + type + ": " + e.what(), true);
+  if (m.getMD5Sum() != ros::message_traits::md5sum<Msg>()) {
+    skip("type", m.getTopic(), receive,
+         std::string(type) + " with another definition (md5 " + m.getMD5Sum() + ", expected " +
+             ros::message_traits::md5sum<Msg>() + ")",
+         true);
     return nullptr;
   }
+  std::string error;
+  try {
+    auto msg = boost::make_shared<Msg>();
+    if (decode(m, message_bytes_, *msg, error)) return msg;
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  skip("decode", m.getTopic(), receive, std::string("cannot deserialize ") + type + ": " + error, true);
+  return nullptr;
 }
 
 void BagStream::convert(const rosbag::MessageInstance& m, Role role, Timestamp receive) {

@@ -9,6 +9,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "lvio/ros1/settings.hpp"
 #include "lvio/ros1/stamp_order.hpp"
@@ -62,6 +63,7 @@ class BagStream {
   StereoPairer pairer_;
   StampOrder order_;
   std::int64_t forced_reported_ = 0;
+  std::vector<std::uint8_t> message_bytes_;  // the message being decoded, reused
 };
 
 }  // namespace lvio::ros1
