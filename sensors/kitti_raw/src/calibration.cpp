@@ -37,6 +37,7 @@ class KeyFile {
         throw DatasetError(where + ": value " + std::to_string(k + 1) + " is not a finite number");
     return v;
   }
+  const std::string& path() const { return path_; }
   template <int R, int C>
   Eigen::Matrix<double, R, C> matrix(const std::string& key) const {
     const auto v = get(key, R * C);
@@ -62,11 +63,53 @@ Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& m) {
   return r;
 }
 
+// The files print rotations to 7 digits; anything further from one is not a rotation.
+constexpr double kRotationTolerance = 1e-4;
+// Sensors on one vehicle: a lever arm beyond this is a unit or format error.
+constexpr double kMaxLeverArm = 100.0;      // m
+constexpr double kMaxImageSide = 100000.0;  // px
+
+Eigen::Matrix3d rotation(const KeyFile& f, const std::string& key) {
+  const Eigen::Matrix3d m = f.matrix<3, 3>(key);
+  const Eigen::Matrix3d r = nearest_rotation(m);
+  if (!((m - r).norm() <= kRotationTolerance) || !(m.determinant() > 0))
+    throw DatasetError(f.path() + ": " + key + ": not a rotation matrix (distance to the nearest rotation " +
+                       std::to_string((m - r).norm()) + ", determinant " + std::to_string(m.determinant()) + ")");
+  return r;
+}
+
+Eigen::Vector3d lever_arm(const KeyFile& f, const std::string& key) {
+  const Eigen::Vector3d t = f.matrix<3, 1>(key);
+  if (!(t.norm() <= kMaxLeverArm))
+    throw DatasetError(f.path() + ": " + key + ": translation of " + std::to_string(t.norm()) + " m (expected at most " +
+                       std::to_string(static_cast<int>(kMaxLeverArm)) + " m)");
+  return t;
+}
+
 Eigen::Isometry3d rigid(const KeyFile& f, const std::string& r, const std::string& t) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = nearest_rotation(f.matrix<3, 3>(r));
-  T.translation() = f.matrix<3, 1>(t);
+  T.linear() = rotation(f, r);
+  T.translation() = lever_arm(f, t);
   return T;
+}
+
+Eigen::Vector2d image_size(const KeyFile& f, const std::string& key) {
+  const Eigen::Vector2d s = f.matrix<2, 1>(key);
+  for (int i = 0; i < 2; ++i)
+    if (!(s[i] >= 1 && s[i] <= kMaxImageSide) || s[i] != std::floor(s[i]))
+      throw DatasetError(f.path() + ": " + key + ": expected the image's width and height in whole pixels, got " +
+                         std::to_string(s[0]) + " " + std::to_string(s[1]));
+  return s;
+}
+
+// fx, fy > 0 with a finite inverse: the projection's left 3 × 3 block is K (or K·R).
+template <int C>
+Eigen::Matrix<double, 3, C> projection(const KeyFile& f, const std::string& key) {
+  const Eigen::Matrix<double, 3, C> m = f.template matrix<3, C>(key);
+  const Eigen::Matrix3d k = m.template leftCols<3>();
+  if (!(k(0, 0) > 0) || !(k(1, 1) > 0) || !k.inverse().allFinite() || !(k.inverse() * m).allFinite())
+    throw DatasetError(f.path() + ": " + key + ": expected positive focal lengths and an invertible camera matrix");
+  return m;
 }
 
 CameraIntrinsics rectified(const Eigen::Matrix<double, 3, 4>& P, const Eigen::Vector2d& size) {
@@ -107,21 +150,22 @@ RawCalibration read_calibration(const CalibFiles& files) {
   RawCalibration c;
   c.T_velo_imu = rigid(imu, "R", "T");
   c.T_cam0_velo = rigid(velo, "R", "T");
-  c.R_rect_00 = nearest_rotation(cam.matrix<3, 3>("R_rect_00"));
-  c.P_rect_00 = cam.matrix<3, 4>("P_rect_00");
-  c.P_rect_01 = cam.matrix<3, 4>("P_rect_01");
-  c.S_rect_00 = cam.matrix<2, 1>("S_rect_00");
-  c.S_rect_01 = cam.matrix<2, 1>("S_rect_01");
-  c.S_00 = cam.matrix<2, 1>("S_00");
-  c.S_01 = cam.matrix<2, 1>("S_01");
-  c.K_00 = cam.matrix<3, 3>("K_00");
-  c.K_01 = cam.matrix<3, 3>("K_01");
+  c.R_rect_00 = rotation(cam, "R_rect_00");
+  c.P_rect_00 = projection<4>(cam, "P_rect_00");
+  c.P_rect_01 = projection<4>(cam, "P_rect_01");
+  c.S_rect_00 = image_size(cam, "S_rect_00");
+  c.S_rect_01 = image_size(cam, "S_rect_01");
+  c.S_00 = image_size(cam, "S_00");
+  c.S_01 = image_size(cam, "S_01");
+  c.K_00 = projection<3>(cam, "K_00");
+  c.K_01 = projection<3>(cam, "K_01");
   const auto d0 = cam.get("D_00", 5), d1 = cam.get("D_01", 5);
   std::copy(d0.begin(), d0.end(), c.D_00.begin());
   std::copy(d1.begin(), d1.end(), c.D_01.begin());
   c.T_cam1_cam0 = rigid(cam, "R_01", "T_01");
-  if (c.P_rect_01(0, 0) <= 0 || c.P_rect_00(0, 0) <= 0)
-    throw DatasetError(files.cam_to_cam + ": P_rect_00/P_rect_01 have no positive focal length");
+  if (!(T_cam0_cam1(c, Layout::Sync).translation().norm() <= kMaxLeverArm))
+    throw DatasetError(files.cam_to_cam + ": P_rect_01: the stereo baseline it gives is beyond " +
+                       std::to_string(static_cast<int>(kMaxLeverArm)) + " m");
   return c;
 }
 

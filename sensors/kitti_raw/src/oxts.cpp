@@ -7,6 +7,10 @@
 
 namespace lvio::kitti_raw {
 
+namespace {
+constexpr int kMaxStatusCode = 1000;
+}  // namespace
+
 std::optional<OxtsPacket> parse_oxts_line(const std::string& line, const std::string& where, std::string& error) {
   const auto parsed = sensors::try_parse_numbers(line, where, error);
   if (!parsed) return std::nullopt;
@@ -24,8 +28,9 @@ std::optional<OxtsPacket> parse_oxts_line(const std::string& line, const std::st
       error = where + ": field " + kNames[i] + " is not finite";
       return std::nullopt;
     }
-    if (i >= 25 && v[i] != std::floor(v[i])) {
-      error = where + ": field " + kNames[i] + " must be an integer";
+    // Status codes and a satellite count: small whole numbers (dataformat.txt).
+    if (i >= 25 && (v[i] != std::floor(v[i]) || v[i] < 0 || v[i] > kMaxStatusCode)) {
+      error = where + ": field " + kNames[i] + " must be a whole number from 0 to " + std::to_string(kMaxStatusCode);
       return std::nullopt;
     }
   }

@@ -103,7 +103,7 @@ std::optional<std::vector<LidarPoint>> read_velodyne_file(const std::string& pat
   std::vector<LidarPoint> points;
   points.reserve(v.size() / 4);
   for (std::size_t i = 0; i + 3 < v.size(); i += 4) {
-    if (!std::isfinite(v[i]) || !std::isfinite(v[i + 1]) || !std::isfinite(v[i + 2])) {
+    if (!std::isfinite(v[i]) || !std::isfinite(v[i + 1]) || !std::isfinite(v[i + 2]) || !std::isfinite(v[i + 3])) {
       ++dropped;
       continue;
     }

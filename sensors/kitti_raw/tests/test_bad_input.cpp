@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "kitti_test_util.hpp"
+#include "lvio/kitti_raw/velodyne.hpp"
 #include "lvio/sensors/dataset_files.hpp"
 
 namespace lvio::kitti_raw::test {
@@ -50,6 +51,20 @@ TEST(KittiBadInput, MissingFolderIsOneLineErrorNamingIt) {
   }
 }
 
+// Found by fuzz_kitti_velodyne: a NaN reflectance came through on an otherwise valid return.
+TEST(KittiBadInput, ReturnsWithANonFiniteValueAreDropped) {
+  TempDir root("scan");
+  const float values[] = {1, 2, 3, 0.5f, 4, 5, 6, std::nanf(""), 7, std::numeric_limits<float>::infinity(), 8, 0.1f};
+  write_text(root / "scan.bin", std::string(reinterpret_cast<const char*>(values), sizeof values));
+  std::string error;
+  std::size_t dropped = 0;
+  const auto points = read_velodyne_file((root / "scan.bin").string(), error, dropped);
+  ASSERT_TRUE(points) << error;
+  ASSERT_EQ(points->size(), 1u);
+  EXPECT_EQ(points->front().intensity, 0.5f);
+  EXPECT_EQ(dropped, 2u);
+}
+
 TEST(KittiBadInput, MissingOrIncompleteCalibrationIsOneLineErrorNamingTheFile) {
   LVIO_REQUIRE_DATA(kDrive13);
   TempDir root("calib");
@@ -92,6 +107,33 @@ TEST(KittiBadInput, MissingOrIncompleteCalibrationIsOneLineErrorNamingTheFile) {
     EXPECT_NE(std::string(e.what()).find("calib_cam_to_cam.txt:"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find(": P_rect_00: value "), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find(" is not a finite number"), std::string::npos) << e.what();
+  }
+  // Found by fuzz_kitti_calib: values that parse but make no calibration were used as they were.
+  const std::string day_cam = head(fs::path(lvio::test::data_path(kDay)) / "calib_cam_to_cam.txt", 100);
+  auto with = [&](const std::string& key, const std::string& values) {
+    std::string text = day_cam;
+    const std::size_t at = text.find("\n" + key + ": ") + key.size() + 3;
+    text.replace(at, text.find('\n', at) - at, values);
+    write_text(root / "calib_cam_to_cam.txt", text);
+  };
+  const std::pair<std::string, std::string> broken[] = {
+      {"R_rect_00", "1 0 0 0 1 0 0 0 2"},  // not a rotation
+      {"R_01", "1 0 0 0 -1 0 0 0 1"},      // a reflection
+      {"S_rect_00", "1242.5 375"},         // not whole pixels
+      {"S_01", "-1392 512"},
+      {"P_rect_01", "721.5 0 609.6 -387.6 0 0 172.9 0 0 0 1 0"},  // fy = 0
+      {"T_01", "1e300 0 0"},
+  };
+  for (const auto& [key, values] : broken) {
+    with(key, values);
+    try {
+      configure(drive);
+      ADD_FAILURE() << "no error for " << key << ": " << values;
+    } catch (const sensors::DatasetError& e) {
+      EXPECT_TRUE(one_line(e.what()));
+      EXPECT_EQ(std::string(e.what()).rfind((root / "calib_cam_to_cam.txt").string() + ": " + key + ": ", 0), 0u)
+          << e.what();
+    }
   }
 }
 

@@ -29,8 +29,11 @@ TEST(KittiStamp, RejectsMalformedText) {
   Timestamp t = 0;
   for (const char* bad :
        {"", "2011-09-26", "2011-09-26T13:10:51.1", "2011-13-26 13:10:51.1", "2011-02-31 13:10:51.1",
-        "2011-09-26 13:10:51.", "2011-09-26 13:10:51.1234567890", "2011-09-26 13:10:51.12a", "1317042651.175862102"})
+        "2011-09-26 13:10:51.", "2011-09-26 13:10:51.1234567890", "2011-09-26 13:10:51.12a", "1317042651.175862102",
+        // Beyond what nanoseconds in 64 bits hold (found by fuzz_kitti_timestamps: a signed overflow).
+        "4022-09-26 13:10:51.1", "2263-01-01 00:00:00", "1500-01-01 00:00:00"})
     EXPECT_FALSE(parse_kitti_stamp(bad, t)) << bad;
+  EXPECT_TRUE(parse_kitti_stamp("2261-12-31 23:59:59", t));
 }
 
 TEST(KittiStamp, FrameFileNamesHaveTenDigits) {
@@ -84,7 +87,12 @@ TEST(KittiOxtsPacket, RejectsNanShortAndNonIntegerPackets) {
   std::string frac = kPacket;
   frac.replace(frac.size() - 1, 1, "0.5");
   EXPECT_FALSE(parse_oxts_line(frac, "c.txt:1", error));
-  EXPECT_EQ(error, "c.txt:1: field orimode must be an integer");
+  EXPECT_EQ(error, "c.txt:1: field orimode must be a whole number from 0 to 1000");
+  // Found by fuzz_kitti_oxts: a status code beyond int was an undefined cast.
+  std::string huge = kPacket;
+  huge.replace(huge.size() - 1, 1, "3.3e89");
+  EXPECT_FALSE(parse_oxts_line(huge, "e.txt:1", error));
+  EXPECT_EQ(error, "e.txt:1: field orimode must be a whole number from 0 to 1000");
   EXPECT_FALSE(parse_oxts_line(std::string(kPacket) + " x", "d.txt:1", error));
   EXPECT_NE(error.find("d.txt:1"), std::string::npos);
 }
