@@ -13,6 +13,7 @@ option(LVIO_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(LVIO_BUILD_BENCHMARKS "Build the Google Benchmark programs in bench/" ON)
 set(LVIO_SANITIZE "" CACHE STRING "Sanitizers to build with: address,undefined or thread")
 option(LVIO_WERROR "Treat warnings as errors" OFF)
+option(LVIO_FUZZ "Build tests/fuzz as libFuzzer targets (clang; see scripts/fuzz.sh)" OFF)
 
 include(GNUInstallDirs)
 # Everything lands in one folder so fusion_host finds the in-tree plugins without installing.
@@ -28,6 +29,12 @@ endif()
 if(LVIO_SANITIZE)
   add_compile_options(-fsanitize=${LVIO_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${LVIO_SANITIZE})
+endif()
+if(LVIO_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "LVIO_FUZZ needs clang++ (CMAKE_CXX_COMPILER=clang++); scripts/fuzz.sh sets it")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)  # coverage for libFuzzer in everything the targets link
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -66,6 +73,9 @@ endif()
 
 if(LVIO_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(LVIO_BUILD_TESTS OR LVIO_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 include(CMakePackageConfigHelpers)

@@ -10,6 +10,7 @@ packages=(
   librosbag-dev libsensor-msgs-dev pluginlib-dev libclass-loader-dev librcpputils-dev librcutils-dev
   libament-index-cpp-dev
   python3 python3-numpy python3-matplotlib
+  clang libclang-rt-14-dev  # scripts/fuzz.sh: clang++, libFuzzer and clang's sanitizer runtimes
 )
 apt-get update -qq
 apt-get install -y -qq --no-install-recommends "${packages[@]}"
