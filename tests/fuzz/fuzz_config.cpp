@@ -11,8 +11,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const auto parts = lvio::fuzz::split_input(data, size, 3);
   const auto& dir = lvio::fuzz::ScratchDir::get();
   const std::string main_path = dir.write("main.yaml", parts[0]);
-  const std::string inc_path = dir.write("inc.yaml", parts[1]);
-  LVIO_FUZZ_EXPECT_NAMED((std::vector<std::string>{main_path, inc_path, "--set"}), {
+  dir.write("inc.yaml", parts[1]);
+  // An error may name any file of the input: an include names one more.
+  LVIO_FUZZ_EXPECT_NAMED((std::vector<std::string>{dir.path(), "--set"}), {
     lvio::ConfigNode root = lvio::load_config_file(main_path);
     std::istringstream sets(parts[2]);
     for (std::string line; std::getline(sets, line);) lvio::apply_override(root, line);
