@@ -92,10 +92,12 @@ bool parse_kitti_time(const std::string& text, Timestamp& out) {
   return true;
 }
 
-void make_layout_dirs(const DriveLayout& layout) {
+void make_layout_dirs(const DriveLayout& layout, bool camera, bool lidar) {
   namespace fs = std::filesystem;
-  for (const char* s : {"image_00/data", "image_01/data", "velodyne_points/data", "oxts/data", "gps/data"})
-    fs::create_directories(layout.stream_dir(s));
+  std::vector<const char*> streams{"oxts/data", "gps/data"};
+  if (camera) streams.insert(streams.end(), {"image_00/data", "image_01/data"});
+  if (lidar) streams.push_back("velodyne_points/data");
+  for (const char* s : streams) fs::create_directories(layout.stream_dir(s));
 }
 
 void write_text(const std::string& path, const std::string& text) {

@@ -35,7 +35,7 @@ std::string format_kitti_time(Timestamp t);
 // Parses "YYYY-MM-DD HH:MM:SS.fffffffff" exactly; false if malformed.
 bool parse_kitti_time(const std::string& text, Timestamp& out);
 
-void make_layout_dirs(const DriveLayout& layout);
+void make_layout_dirs(const DriveLayout& layout, bool camera, bool lidar);
 void write_text(const std::string& path, const std::string& text);
 void write_timestamps(const std::string& path, const std::vector<Timestamp>& stamps);
 void write_calibration(const DriveLayout& layout, const Rig& rig);

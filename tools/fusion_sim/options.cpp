@@ -42,6 +42,8 @@ std::string usage() {
        "                                                                                  [default none]\n"
        "  --lidar-degenerate T0:T1  a featureless walled corridor instead of the town in [T0,T1) (s); repeatable\n"
        "                                                                                  [default none]\n"
+       "  --without SENSOR          no SENSOR (camera|lidar) at all: no folder, nothing rendered; repeatable\n"
+       "                                                                                  [default none]\n"
        "\n"
        "Camera\n"
        "  --exposure-change A       amplitude of the log exposure gain (1)                  [default 0.25]\n"
@@ -184,6 +186,10 @@ SimOptions parse_options(int argc, const char* const* argv) {
       if (p[0] != "camera" && p[0] != "lidar" && p[0] != "imu" && p[0] != "gps")
         throw UsageError(a + ": sensor must be camera, lidar, imu or gps, got '" + p[0] + "'");
       o.drops.push_back({p[0], span(a, p[1], p[2], v)});
+    } else if (a == "--without") {
+      const std::string v = value(i, a);
+      if (v != "camera" && v != "lidar") throw UsageError(a + ": sensor must be camera or lidar, got '" + v + "'");
+      (v == "camera" ? o.with_camera : o.with_lidar) = false;
     } else if (a == "--texture-poor" || a == "--lidar-degenerate") {
       const std::string v = value(i, a);
       const auto p = split(v, ':');

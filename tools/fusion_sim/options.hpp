@@ -34,6 +34,7 @@ struct SimOptions {
   int threads = 0;  // 0: all cores
   std::vector<Drop> drops;
   std::vector<Span> texture_poor, lidar_degenerate;
+  bool with_camera = true, with_lidar = true;  // false: the sensor is not simulated at all (--without)
   CameraNoiseOptions camera;
   int supersample = 2;
   LidarOptions lidar;

@@ -147,7 +147,7 @@ SimResult run_simulation(const SimOptions& o, std::ostream& log) {
         << " hedges, " << world->stats.corridor_walls << " corridor wall pieces, " << world->stats.ground_tiles
         << " ground tiles in " << res.seconds_scene << " s\n";
 
-  make_layout_dirs(layout);
+  make_layout_dirs(layout, o.with_camera, o.with_lidar);
   write_calibration(layout, rig);
   res.drive_dir = layout.drive_dir();
 
@@ -224,11 +224,11 @@ SimResult run_simulation(const SimOptions& o, std::ostream& log) {
   std::vector<Timestamp> cam_stamps, lidar_stamps, lidar_start, lidar_end;
   for (int i = 0; i < o.frames; ++i) {
     const double t = t0 + i * frame_dt;
-    if (!in_spans(cam_drops, i * frame_dt + 1e-9)) {
+    if (o.with_camera && !in_spans(cam_drops, i * frame_dt + 1e-9)) {
       cam_index[i] = static_cast<int>(cam_stamps.size());
       cam_stamps.push_back(stamp(t));
     }
-    if (!in_spans(lidar_drops, i * frame_dt + 1e-9)) {
+    if (o.with_lidar && !in_spans(lidar_drops, i * frame_dt + 1e-9)) {
       lidar_index[i] = static_cast<int>(lidar_stamps.size());
       lidar_stamps.push_back(stamp(t));
       lidar_start.push_back(stamp(t - 0.5 * o.lidar.period));
@@ -287,11 +287,15 @@ SimResult run_simulation(const SimOptions& o, std::ostream& log) {
   if (failure) std::rethrow_exception(failure);
   res.seconds_frames = now() - t_frames;
 
-  write_timestamps(layout.stream_dir("image_00") + "/timestamps.txt", cam_stamps);
-  write_timestamps(layout.stream_dir("image_01") + "/timestamps.txt", cam_stamps);
-  write_timestamps(layout.stream_dir("velodyne_points") + "/timestamps.txt", lidar_stamps);
-  write_timestamps(layout.stream_dir("velodyne_points") + "/timestamps_start.txt", lidar_start);
-  write_timestamps(layout.stream_dir("velodyne_points") + "/timestamps_end.txt", lidar_end);
+  if (o.with_camera) {
+    write_timestamps(layout.stream_dir("image_00") + "/timestamps.txt", cam_stamps);
+    write_timestamps(layout.stream_dir("image_01") + "/timestamps.txt", cam_stamps);
+  }
+  if (o.with_lidar) {
+    write_timestamps(layout.stream_dir("velodyne_points") + "/timestamps.txt", lidar_stamps);
+    write_timestamps(layout.stream_dir("velodyne_points") + "/timestamps_start.txt", lidar_start);
+    write_timestamps(layout.stream_dir("velodyne_points") + "/timestamps_end.txt", lidar_end);
+  }
   fs::remove(layout.drive_dir() + "/" + kitti_raw::kIncompleteMarker);
 
   res.frames = o.frames;

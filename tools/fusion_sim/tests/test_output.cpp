@@ -170,6 +170,25 @@ TEST(Output, DropsRemoveEachSensorOverItsSpan) {
   EXPECT_EQ(read_tum(run.dir + "/ground_truth.tum").size(), 30u);  // ground truth covers the gaps
 }
 
+TEST(Output, WithoutASensorItsFoldersAreAbsentAndTheOtherStreamsUnchanged) {
+  const std::string common = "--trajectory loop --frames 30 --seed 7 --lidar-azimuth-step 1 --supersample 1 --quiet";
+  const test::RunResult& all = test::cached_run(common, "with_all");
+  const test::RunResult& gps_imu = test::cached_run(common + " --without camera --without lidar", "without");
+  ASSERT_EQ(all.exit_code, 0) << all.output;
+  ASSERT_EQ(gps_imu.exit_code, 0) << gps_imu.output;
+  const std::string a = test::drive_dir(all.dir), b = test::drive_dir(gps_imu.dir);
+  for (const char* s : {"image_00", "image_01", "velodyne_points"}) EXPECT_FALSE(fs::exists(b + "/" + s)) << s;
+  for (const char* s : {"oxts/timestamps.txt", "gps/timestamps.txt", "gps/data/0000000010.txt", "oxts/data/0000000100.txt"}) {
+    std::ifstream fa(a + "/" + s), fb(b + "/" + s);
+    std::stringstream sa, sb;
+    sa << fa.rdbuf();
+    sb << fb.rdbuf();
+    EXPECT_FALSE(sa.str().empty()) << s;
+    EXPECT_EQ(sa.str(), sb.str()) << s;
+  }
+  EXPECT_EQ(read_tum(all.dir + "/ground_truth.tum").size(), read_tum(gps_imu.dir + "/ground_truth.tum").size());
+}
+
 std::map<std::string, std::string> all_files(const std::string& root) {
   std::map<std::string, std::string> out;
   for (const auto& e : fs::recursive_directory_iterator(root)) {
