@@ -111,7 +111,9 @@ class GpsPlugin final : public Plugin {
     for (int k = 0; k < 3; ++k) fix.cov(k, k) = std::max(fix.cov(k, k), o_.covariance_floor);
     const std::size_t spikes_before = spikes_->spikes();
     for (const auto& good : spikes_->push(fix)) pending_.push_back(good);
-    ctx_->diagnostics().count("rejected_spike", static_cast<std::int64_t>(spikes_->spikes() - spikes_before));
+    const std::size_t spikes = spikes_->spikes() - spikes_before;
+    ctx_->diagnostics().count("rejected_spike", static_cast<std::int64_t>(spikes));
+    for (std::size_t i = 0; i < spikes; ++i) outcome(m.stamp, true);
     match();
   }
 
@@ -197,6 +199,7 @@ class GpsPlugin final : public Plugin {
       return true;
     }
     ctx_->diagnostics().count("rejected_gate");
+    outcome(m.fix.stamp, true);
     if (++rejected_in_a_row_ < o_.max_rejections) return false;
     // Either the fixes or the estimate went wrong for a while. Rejecting forever would leave the estimate to
     // drift, so the fixes get the benefit of the doubt until the estimate has settled on them again.
@@ -226,12 +229,37 @@ class GpsPlugin final : public Plugin {
       ctx_->submit_to_pose_graph(global);
     }
     ctx_->diagnostics().count("accepted");
+    outcome(m.fix.stamp, false);
     last_accepted_ = m.fix.stamp;
     if (++accepted_ % o_.global_every == 0) ctx_->request_global_optimization();
   }
 
+  // The share of fixes rejected (spikes and gate) among the last kOutcomeWindow decided. Above kRejectedShare the
+  // fixes and the estimate disagree more than the fixes' covariance allows: heavy multipath, or an estimate that
+  // drifted while the fixes were away. One in ten is five times the simulator's default multipath rate and a
+  // hundred times the gate's own false rejections (p = 0.001).
+  static constexpr std::size_t kOutcomeWindow = 50;
+  static constexpr double kRejectedShare = 0.1;
+  void outcome(Timestamp stamp, bool rejected) {
+    latest_outcome_ = std::max(latest_outcome_, stamp);  // spikes are decided a fix later than they arrive
+    outcomes_.push_back(rejected);
+    rejected_in_window_ += rejected ? 1 : 0;
+    if (outcomes_.size() > kOutcomeWindow) {
+      rejected_in_window_ -= outcomes_.front() ? 1 : 0;
+      outcomes_.pop_front();
+    }
+    if (outcomes_.size() < kOutcomeWindow) return;
+    const double share = static_cast<double>(rejected_in_window_) / static_cast<double>(kOutcomeWindow);
+    ctx_->diagnostics().episode("fixes_rejected", latest_outcome_, share > kRejectedShare,
+                                std::to_string(rejected_in_window_) + " of the last " + std::to_string(kOutcomeWindow) +
+                                    " fixes rejected (multipath, or the estimate drifted from the fixes)");
+  }
+
   PluginContext* ctx_ = nullptr;
   GpsOptions o_;
+  std::deque<bool> outcomes_;  // true: rejected
+  std::size_t rejected_in_window_ = 0;
+  Timestamp latest_outcome_ = 0;
   Timestamp last_accepted_ = 0;
   std::int64_t accepted_ = 0, rejected_in_a_row_ = 0;
   std::int64_t ungated_left_ = 0;  // fixes still to accept without the gate
