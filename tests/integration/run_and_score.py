@@ -7,8 +7,10 @@
 Figures: ate_rmse_m (se3-aligned), endpoint_drift_pct (final position error relative to the first pose, over the
 ground-truth path length), displacement_ratio (first-to-last distance, estimate over ground truth), kitti_t_pct and kitti_r_deg_per_m (devkit, 100..800 m), rpe_rot_deg, frames, predicted_frames (frames the pose predictor stood in for), realtime, baseline_ate_rmse_m and
 baseline_kitti_t_pct (--baseline: another run scored the same way; a bound may name a figure),
-and any module counter as counter:MODULE.NAME (0 when the module never counted it), and the number of a module's
-degradation episodes of one kind as episodes:MODULE.KIND. All are printed on one line
+missing_poses (ground-truth stamps with no estimated pose), ate_ratio (ATE over the --baseline run's), any module
+counter as counter:MODULE.NAME (0 when the module never counted it), the number of a module's degradation episodes
+of one kind as episodes:MODULE.KIND, and how often a warning of one kind was raised as warnings:KIND (the kinds of
+summary.json's warnings, e.g. stream.stereo.silent). All are printed on one line
 so the test log keeps them.
 """
 import argparse
@@ -38,6 +40,13 @@ def displacement_ratio(gt, est):
     """Straight-line distance from the first to the last position, estimate over ground truth: the scale error."""
     g, e = common_stamps(gt, est)
     return np.linalg.norm(e[-1, 1:4] - e[0, 1:4]) / np.linalg.norm(g[-1, 1:4] - g[0, 1:4])
+
+
+def missing_poses(gt, est):
+    """Ground-truth stamps within the estimate's span that have no estimated pose: frames lost on the way."""
+    g = np.round(gt[:, 0], 6)
+    inside = g[(g >= np.round(est[0, 0], 6)) & (g <= np.round(est[-1, 0], 6))]
+    return int(np.sum(~np.isin(inside, np.round(est[:, 0], 6))))
 
 
 def endpoint_drift_pct(gt, est):
@@ -124,12 +133,14 @@ def main():
         "keyframes": summary["keyframes"],
         "realtime": summary["realtime_factor"],
         "path_m": ev["path_length_m"]["ground_truth"],
+        "missing_poses": missing_poses(read_tum(gt), read_tum(f"{a.out}/trajectory.tum")),
     }
     if a.baseline:
         base = json.loads(subprocess.run([f"{a.bin}/fusion_eval", a.gt or f"{a.baseline}/ground_truth.tum",
                                           f"{a.baseline}/trajectory.tum", "--json"] + (["--kitti"] if a.kitti else []),
                                          check=True, capture_output=True, text=True).stdout)
         fig["baseline_ate_rmse_m"] = base["ape"]["translation_m"]["rmse"]
+        fig["ate_ratio"] = fig["ate_rmse_m"] / fig["baseline_ate_rmse_m"]
         if a.kitti:
             fig["baseline_kitti_t_pct"] = base["kitti"]["translation_error_pct"]
     if a.kitti:
@@ -142,6 +153,8 @@ def main():
         if name.startswith("counter:"):
             module, counter = name[len("counter:"):].split(".", 1)
             return summary["modules"].get(module, {}).get("counters", {}).get(counter, 0)
+        if name.startswith("warnings:"):
+            return sum(w["count"] for w in summary["warnings"] if w["kind"] == name[len("warnings:"):])
         if name.startswith("episodes:"):
             module, kind = name[len("episodes:"):].split(".", 1)
             return sum(e["kind"] == kind for e in summary["modules"].get(module, {}).get("episodes", []))
