@@ -80,7 +80,7 @@ add_test(NAME sim_pipeline
 set_tests_properties(sim_pipeline PROPERTIES TIMEOUT 600)
 
 # Odometry end to end (issues 4 and 5): configs/*.yaml on simulated and real data, scored by fusion_eval.
-foreach(case sim_k00 sim_faults sim_camera_drop sim_texture_poor kitti_raw_0013 kitti_odometry_0013 euroc lidar_sim_k00 lidar_sim_faults
+foreach(case sim_k00 sim_faults sim_camera_drop sim_texture_poor fault_matrix kitti_raw_0013 kitti_odometry_0013 euroc lidar_sim_k00 lidar_sim_faults
         lidar_kitti_raw_0013 global_follow)
   set(name vio_${case})
   if(case MATCHES "^lidar_")

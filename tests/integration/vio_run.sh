@@ -191,6 +191,52 @@ case "$case" in
     "${score[@]}" --config "$src/configs/kitti_odometry_lidar.yaml" --dataset "$work/odometry_0013_lidar" \
       --out "$work/odometry_0013_lidar_run" --check 'ate_rmse_m<=0.3' --check 'frames==60'
     ;;
+  fault_matrix)
+    # Issue 12's fault matrix: each fault against the run of the same drive without it, for the configs the
+    # sensor serves. Every case must keep a pose per frame, raise the warning that names the fault, and stay
+    # within a bound on its ATE ratio to the clean run; the measured ratios are in docs/benchmarks.md.
+    need "$data/kitti_odometry/poses/00.txt"
+    fm() {  # fm SIM CONFIG BOUND CHECK...: one case against the clean run of CONFIG
+      local name="$1" cfg="$2" bound="$3"; shift 3
+      sim "fm_$name" --frames 300 ${sim_args[$name]}
+      "${score[@]}" --config "$src/configs/$cfg.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
+        --out "$work/fm_${name}_$cfg" --baseline "$work/fm_clean_$cfg" \
+        --check "ate_ratio<=$bound" --check 'missing_poses==0' --check 'frames==300' "$@"
+    }
+    declare -A sim_args=([clean]="" [camera1]="--drop camera:10:11" [camera3]="--drop camera:10:13"
+                         [imu2]="--drop imu:10:12" [lidar3]="--drop lidar:10:13" [corridor]="--lidar-degenerate 10:20"
+                         [texture5]="--texture-poor 10:15")
+    sim fm_clean --frames 300
+    for cfg in sim_stereo_imu sim_stereo_lidar_imu sim_lidar_imu; do
+      "${score[@]}" --config "$src/configs/$cfg.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
+        --out "$work/fm_clean_$cfg" --check 'missing_poses==0' --check 'frames==300'
+    done
+    fm camera1 sim_stereo_imu 1.7 --check 'warnings:stream.stereo.silent==1' --check 'predicted_frames==10'
+    fm camera3 sim_stereo_imu 1.7 --check 'warnings:stream.stereo.silent==1' --check 'warnings:stereo.image_gap==1'
+    fm camera3 sim_stereo_lidar_imu 1.4 --check 'warnings:stream.stereo.silent==1'
+    fm imu2 sim_stereo_imu 1.3 --check 'warnings:imu.gap==1'
+    fm imu2 sim_stereo_lidar_imu 2.0 --check 'warnings:imu.gap==1'
+    fm lidar3 sim_lidar_imu 2.2 --check 'warnings:stream.velodyne.silent==1' --check 'predicted_frames==30'
+    fm lidar3 sim_stereo_lidar_imu 1.4 --check 'warnings:stream.velodyne.silent==1'
+    fm corridor sim_lidar_imu 1.3 --check 'episodes:lidar.degenerate>=1'
+    # Tracking keeps over half its usual points through 5 s of grey (more keyframes, not a worse estimate), so no
+    # texture_poor episode opens here; vio_sim_texture_poor's 8 s stretch opens one.
+    fm texture5 sim_stereo_imu 1.3 --check 'episodes:stereo.texture_poor==0'
+    # GPS with the vehicle motion model, the only GPS config: no lidar, and images (at one sample per pixel) only
+    # as the clock. Without odometry a 60 s blackout is 60 s of constant-velocity dead reckoning, and 20 %
+    # multipath breaks the gate: the bounds guard today's figures, far from what a user needs.
+    sim fm_gps_clean --frames 1000 --without lidar --supersample 1
+    "${score[@]}" --config "$src/configs/sim_gps.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
+      --out "$work/fm_gps_clean" --check 'missing_poses==0' --check 'frames==1000' --check 'warnings:gps.fixes_rejected==0'
+    sim fm_gps_blackout --frames 1000 --without lidar --supersample 1 --drop gps:20:80
+    "${score[@]}" --config "$src/configs/sim_gps.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
+      --out "$work/fm_gps_blackout" --baseline "$work/fm_gps_clean" --check 'ate_ratio<=350' --check 'missing_poses==0' \
+      --check 'frames==1000' --check 'warnings:stream.gps.silent==1'
+    sim fm_gps_multipath --frames 1000 --without lidar --supersample 1 --gps-outliers 0.2
+    "${score[@]}" --config "$src/configs/sim_gps.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
+      --out "$work/fm_gps_multipath" --baseline "$work/fm_gps_clean" --check 'ate_ratio<=250' --check 'missing_poses==0' \
+      --check 'frames==1000' --check 'warnings:gps.fixes_rejected>=1'
+    ;;
   *)
     echo "unknown case '$case'"; exit 2 ;;
 esac
