@@ -77,7 +77,8 @@ add_test(NAME readme_params
 add_test(NAME sim_pipeline
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/sim_pipeline.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sim_pipeline)
-set_tests_properties(sim_pipeline PROPERTIES TIMEOUT 600)
+math(EXPR _timeout "600 * ${LVIO_TIMEOUT_SCALE}")
+set_tests_properties(sim_pipeline PROPERTIES TIMEOUT ${_timeout})
 
 # Odometry end to end (issues 4 and 5): configs/*.yaml on simulated and real data, scored by fusion_eval.
 foreach(case sim_k00 sim_faults sim_camera_drop sim_texture_poor fault_matrix kitti_raw_0013 kitti_odometry_0013 euroc lidar_sim_k00 lidar_sim_faults
@@ -89,7 +90,8 @@ foreach(case sim_k00 sim_faults sim_camera_drop sim_texture_poor fault_matrix ki
   add_test(NAME ${name}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/vio_run.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/vio ${case})
-  set_tests_properties(${name} PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
+  math(EXPR _timeout "900 * ${LVIO_TIMEOUT_SCALE}")
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${_timeout} SKIP_RETURN_CODE 77)
 endforeach()
 set_tests_properties(vio_global_follow PROPERTIES ENVIRONMENT LVIO_PLUGIN_PATH=${LVIO_TEST_PLUGIN_DIR})
 # The lidar runs are compared with the stereo+IMU runs of the same data.
