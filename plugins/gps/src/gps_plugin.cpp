@@ -150,18 +150,53 @@ class GpsPlugin final : public Plugin {
     }
     if (!aligned_) {
       waiting_.push_back(m);
+      remember(m);
       if ((m.fix.enu - waiting_.front().fix.enu).norm() < o_.align_distance) return;
       initialise_alignment();
       for (const auto& w : waiting_) add(w);
       waiting_.clear();
       return;
     }
+    const bool agrees = agrees_with_recent(m);
+    remember(m);
     if (ungated_left_ > 0) {
       --ungated_left_;
+      if (!agrees) {
+        ctx_->diagnostics().count("rejected_consensus");
+        outcome(m.fix.stamp, true);
+        return;
+      }
     } else if (!passes_gate(m)) {
       return;
     }
     add(m);
+  }
+
+  // Without the gate (at the start, after a reset) a fix must still agree with most of the fixes of the last
+  // kConsensusSpan, moved by the estimated velocity: multipath jumps are independent, so an outlier agrees with
+  // none of them and a good fix with all the good ones, whatever the estimate's position is worth just then.
+  static constexpr double kConsensusSpan = 3.0;  // s: 30 fixes at 10 Hz, 3 at 1 Hz
+  bool agrees_with_recent(const Match& m) const {
+    const auto kf = ctx_->graph().keyframe(m.keyframe);
+    const auto align = alignment_ ? ctx_->graph().variable_value(*alignment_) : std::nullopt;
+    if (!kf || !align) return true;
+    const Eigen::Vector3d v = Eigen::AngleAxisd((*align)[0], Eigen::Vector3d::UnitZ()) * kf->velocity;
+    std::size_t compared = 0, agreeing = 0;
+    for (const Fix& r : recent_) {
+      const double dt = to_seconds(m.fix.stamp - r.stamp);
+      if (dt <= 0 || dt > kConsensusSpan) continue;
+      const Eigen::Vector3d e = m.fix.enu - r.enu - v * dt;
+      // The velocity is known to about prediction_growth (m/s): the gate's own allowance for it.
+      const double sv = o_.prediction_growth * dt;
+      const Eigen::Matrix3d S = m.fix.cov + r.cov + sv * sv * Eigen::Matrix3d::Identity();
+      ++compared;
+      agreeing += e.dot(S.ldlt().solve(e)) <= o_.gate_chi2 ? 1 : 0;
+    }
+    return compared < 2 || 2 * agreeing >= compared;  // one other fix cannot say which of the two is wrong
+  }
+  void remember(const Match& m) {
+    recent_.push_back(m.fix);
+    while (!recent_.empty() && to_seconds(m.fix.stamp - recent_.front().stamp) > kConsensusSpan) recent_.pop_front();
   }
 
   // Yaw from the direction travelled in both frames, translation from the first pair.
@@ -270,6 +305,7 @@ class GpsPlugin final : public Plugin {
   std::deque<KeyframeEvent> keyframes_;
   std::deque<Fix> pending_;
   std::vector<Match> waiting_;
+  std::deque<Fix> recent_;  // fixes of the last kConsensusSpan, accepted or not
 };
 
 }  // namespace

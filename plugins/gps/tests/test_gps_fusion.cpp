@@ -55,7 +55,7 @@ class DriveSource final : public Source {
 
 struct Outcome {
   double rmse = 0, max = 0, heading_error_deg = 0;
-  std::int64_t rejected = 0;
+  std::int64_t rejected = 0, rejected_consensus = 0;
 };
 
 Outcome run(int outlier_every, const std::string& gps_yaml) {
@@ -97,8 +97,12 @@ Outcome run(int outlier_every, const std::string& gps_yaml) {
   }
   o.rmse = std::sqrt(sum / static_cast<double>(stats.trajectory.size()));
   o.heading_error_deg = heading / moving * 180 / M_PI;
-  for (const auto* d : sched.diagnostics())
-    if (d->owner() == "gps" && d->counters().count("rejected_gate")) o.rejected = d->counters().at("rejected_gate");
+  for (const auto* d : sched.diagnostics()) {
+    if (d->owner() != "gps") continue;
+    const auto c = d->counters();
+    if (c.count("rejected_gate")) o.rejected = c.at("rejected_gate");
+    if (c.count("rejected_consensus")) o.rejected_consensus = c.at("rejected_consensus");
+  }
   return o;
 }
 
@@ -122,6 +126,17 @@ TEST(GpsFusion, TheGateRejectsMultipathOutliers) {
   EXPECT_LE(gated.rejected, 7) << "good fixes are not rejected en masse";
   EXPECT_LT(gated.rmse, 1.6);  // 1.0 with the batch global solve, see SmoothsNoisyFixesAndRecoversTheHeading
   EXPECT_GT(open.max, 1.5 * gated.max) << "without the gate the outliers pull the trajectory";
+}
+
+TEST(GpsFusion, UngatedFixesMustAgreeWithTheRecentOnes) {
+  // The first 20 fixes are taken without the gate while the estimate settles; the outliers among them (at 7 and
+  // 14 s, 39 m jumps the spike filter cannot tell at 1 Hz) disagree with the fix before them and stay out.
+  const Outcome o = run(7, "{}");
+  std::printf("[figures] outliers at the start: rmse %.3f m, max %.3f m, %lld rejected by consensus\n", o.rmse, o.max,
+              static_cast<long long>(o.rejected_consensus));
+  EXPECT_EQ(o.rejected_consensus, 2);
+  EXPECT_LT(o.rmse, 2.2);  // 3.0 m (max 11.1 m) when the ungated fixes were all taken
+  EXPECT_LT(o.max, 5.0);
 }
 
 }  // namespace
