@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "gps_position_factor.hpp"
+#include "fix_screening.hpp"
 #include "spike_filter.hpp"
 #include "lvio/param_table.hpp"
 #include "lvio/plugin.hpp"
@@ -150,7 +151,7 @@ class GpsPlugin final : public Plugin {
     }
     if (!aligned_) {
       waiting_.push_back(m);
-      remember(m);
+      recent_.remember(m.fix);
       if ((m.fix.enu - waiting_.front().fix.enu).norm() < o_.align_distance) return;
       initialise_alignment();
       for (const auto& w : waiting_) add(w);
@@ -158,7 +159,7 @@ class GpsPlugin final : public Plugin {
       return;
     }
     const bool agrees = agrees_with_recent(m);
-    remember(m);
+    recent_.remember(m.fix);
     if (ungated_left_ > 0) {
       --ungated_left_;
       if (!agrees) {
@@ -172,31 +173,12 @@ class GpsPlugin final : public Plugin {
     add(m);
   }
 
-  // Without the gate (at the start, after a reset) a fix must still agree with most of the fixes of the last
-  // kConsensusSpan, moved by the estimated velocity: multipath jumps are independent, so an outlier agrees with
-  // none of them and a good fix with all the good ones, whatever the estimate's position is worth just then.
-  static constexpr double kConsensusSpan = 3.0;  // s: 30 fixes at 10 Hz, 3 at 1 Hz
   bool agrees_with_recent(const Match& m) const {
     const auto kf = ctx_->graph().keyframe(m.keyframe);
     const auto align = alignment_ ? ctx_->graph().variable_value(*alignment_) : std::nullopt;
     if (!kf || !align) return true;
     const Eigen::Vector3d v = Eigen::AngleAxisd((*align)[0], Eigen::Vector3d::UnitZ()) * kf->velocity;
-    std::size_t compared = 0, agreeing = 0;
-    for (const Fix& r : recent_) {
-      const double dt = to_seconds(m.fix.stamp - r.stamp);
-      if (dt <= 0 || dt > kConsensusSpan) continue;
-      const Eigen::Vector3d e = m.fix.enu - r.enu - v * dt;
-      // The velocity is known to about prediction_growth (m/s): the gate's own allowance for it.
-      const double sv = o_.prediction_growth * dt;
-      const Eigen::Matrix3d S = m.fix.cov + r.cov + sv * sv * Eigen::Matrix3d::Identity();
-      ++compared;
-      agreeing += e.dot(S.ldlt().solve(e)) <= o_.gate_chi2 ? 1 : 0;
-    }
-    return compared < 2 || 2 * agreeing >= compared;  // one other fix cannot say which of the two is wrong
-  }
-  void remember(const Match& m) {
-    recent_.push_back(m.fix);
-    while (!recent_.empty() && to_seconds(m.fix.stamp - recent_.front().stamp) > kConsensusSpan) recent_.pop_front();
+    return recent_.agrees(m.fix, v, o_.prediction_growth, o_.gate_chi2);
   }
 
   // Yaw from the direction travelled in both frames, translation from the first pair.
@@ -269,31 +251,19 @@ class GpsPlugin final : public Plugin {
     if (++accepted_ % o_.global_every == 0) ctx_->request_global_optimization();
   }
 
-  // The share of fixes rejected (spikes and gate) among the last kOutcomeWindow decided. Above kRejectedShare the
-  // fixes and the estimate disagree more than the fixes' covariance allows: heavy multipath, or an estimate that
-  // drifted while the fixes were away. One in ten is five times the simulator's default multipath rate and a
-  // hundred times the gate's own false rejections (p = 0.001).
-  static constexpr std::size_t kOutcomeWindow = 50;
-  static constexpr double kRejectedShare = 0.1;
   void outcome(Timestamp stamp, bool rejected) {
     latest_outcome_ = std::max(latest_outcome_, stamp);  // spikes are decided a fix later than they arrive
-    outcomes_.push_back(rejected);
-    rejected_in_window_ += rejected ? 1 : 0;
-    if (outcomes_.size() > kOutcomeWindow) {
-      rejected_in_window_ -= outcomes_.front() ? 1 : 0;
-      outcomes_.pop_front();
-    }
-    if (outcomes_.size() < kOutcomeWindow) return;
-    const double share = static_cast<double>(rejected_in_window_) / static_cast<double>(kOutcomeWindow);
-    ctx_->diagnostics().episode("fixes_rejected", latest_outcome_, share > kRejectedShare,
-                                std::to_string(rejected_in_window_) + " of the last " + std::to_string(kOutcomeWindow) +
+    const std::optional<bool> high = rejections_.decide(rejected);
+    if (!high) return;
+    ctx_->diagnostics().episode("fixes_rejected", latest_outcome_, *high,
+                                std::to_string(rejections_.rejected()) + " of the last " +
+                                    std::to_string(RejectionShare::kWindow) +
                                     " fixes rejected (multipath, or the estimate drifted from the fixes)");
   }
 
   PluginContext* ctx_ = nullptr;
   GpsOptions o_;
-  std::deque<bool> outcomes_;  // true: rejected
-  std::size_t rejected_in_window_ = 0;
+  RejectionShare rejections_;
   Timestamp latest_outcome_ = 0;
   Timestamp last_accepted_ = 0;
   std::int64_t accepted_ = 0, rejected_in_a_row_ = 0;
@@ -305,7 +275,7 @@ class GpsPlugin final : public Plugin {
   std::deque<KeyframeEvent> keyframes_;
   std::deque<Fix> pending_;
   std::vector<Match> waiting_;
-  std::deque<Fix> recent_;  // fixes of the last kConsensusSpan, accepted or not
+  RecentFixes recent_;  // accepted or not
 };
 
 }  // namespace
