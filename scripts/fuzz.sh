@@ -35,8 +35,10 @@ seeds="$build/seeds/$target"
 mkdir -p "$work" "$findings" "$seeds"
 if [[ "$what" == merge ]]; then
   # Only inputs that add coverage, and none cut from the real data, which is not to be committed.
+  own="$build/own/$target"
+  rm -rf "$own" && mkdir -p "$own" && cp -r "$stored"/. "$own"/
   "$build/bin/fuzz_$target" -merge=1 "$stored" "$work" "$@"
-  python3 "$root/scripts/fuzz_seeds.py" --drop-real "$target" "$stored"
+  python3 "$root/scripts/fuzz_seeds.py" --drop-real "$target" "$stored" "$own"
   exit 0
 fi
 python3 "$root/scripts/fuzz_seeds.py" "$target" "$seeds"

@@ -2,7 +2,10 @@
 """Seeds for scripts/fuzz.sh cut from the real recordings in ../shared/data (or $LVIO_DATA_DIR).
 
   fuzz_seeds.py TARGET OUT              write TARGET's real seeds into OUT (nothing if the data is absent)
-  fuzz_seeds.py --drop-real TARGET DIR  delete from DIR every input that holds a 48-byte run of a real seed
+  fuzz_seeds.py --drop-real TARGET DIR OWN
+                                        delete from DIR every input that holds a 16-byte run of a real seed, other
+                                        than the runs our own inputs in OWN (the stored corpus before the merge,
+                                        e.g. a file format's header line) also hold
 
 The data's README forbids committing any of it, and a merged corpus can keep a real file nearly as it was; the
 second form is what keeps the stored corpus free of it.
@@ -14,7 +17,7 @@ import sys
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 DATA = os.environ.get("LVIO_DATA_DIR", os.path.join(ROOT, "..", "shared", "data"))
 CUT = b"\n@@@@\n"
-WINDOW = 48
+WINDOW = 16
 
 
 def read(path, limit=None):
@@ -62,10 +65,14 @@ def seeds(target):
 
 
 def main(argv):
-    if len(argv) == 4 and argv[1] == "--drop-real":
+    if len(argv) == 5 and argv[1] == "--drop-real":
+        def runs(data):
+            return {data[i:i + WINDOW] for i in range(0, max(1, len(data) - WINDOW + 1))}
         windows = set()
         for _, data in seeds(argv[2]):
-            windows.update(data[i:i + WINDOW] for i in range(0, max(1, len(data) - WINDOW + 1)))
+            windows.update(runs(data))
+        for path in glob.glob(os.path.join(argv[4], "*")):
+            windows.difference_update(runs(read(path)))
         dropped = 0
         for path in glob.glob(os.path.join(argv[3], "*")):
             data = read(path)
