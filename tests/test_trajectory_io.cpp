@@ -68,6 +68,12 @@ TEST(StampParsing, IsExactToTheNanosecond) {
   ASSERT_TRUE(parse_stamp("1.000000e+01", t));
   EXPECT_EQ(t, 10'000'000'000LL);
   EXPECT_FALSE(parse_stamp("12:30", t));
+  // Found by fuzz_trajectory: beyond 64-bit nanoseconds the conversion was undefined.
+  EXPECT_FALSE(parse_stamp("5.1843e+30", t));
+  EXPECT_FALSE(parse_stamp("9999999999.5", t));
+  EXPECT_FALSE(parse_stamp("-9.3e9", t));
+  ASSERT_TRUE(parse_stamp("9100000000.25", t));
+  EXPECT_EQ(t, 9'100'000'000'250'000'000LL);
   EXPECT_FALSE(parse_stamp("", t));
   EXPECT_EQ(format_stamp(1317384506000000001LL), "1317384506.000000001");
 }

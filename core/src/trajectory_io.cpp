@@ -117,6 +117,8 @@ Timestamp stamp_of(const std::string& s, const std::string& where) {
 }  // namespace
 
 bool parse_stamp(const std::string& text, Timestamp& out) {
+  // Nanoseconds in 64 bits reach ±9.22e9 s (the year 2262); beyond, a stamp is not representable.
+  constexpr double kMaxSeconds = 9.2e9;
   std::string s = text;
   bool negative = false;
   if (!s.empty() && (s[0] == '-' || s[0] == '+')) {
@@ -127,7 +129,7 @@ bool parse_stamp(const std::string& text, Timestamp& out) {
   if (e != std::string::npos) {  // scientific notation: fall back to double, exact enough for such files
     char* end = nullptr;
     const double v = std::strtod(text.c_str(), &end);
-    if (*end != '\0' || !std::isfinite(v)) return false;
+    if (*end != '\0' || !(std::abs(v) < kMaxSeconds)) return false;
     out = from_seconds(v);
     return true;
   }
@@ -137,7 +139,7 @@ bool parse_stamp(const std::string& text, Timestamp& out) {
   if (whole.empty() && frac.empty()) return false;
   for (char c : whole + frac)
     if (c < '0' || c > '9') return false;
-  if (whole.size() > 10) return false;
+  if (whole.size() > 10 || (!whole.empty() && static_cast<double>(std::stoll(whole)) >= kMaxSeconds)) return false;
   frac = (frac + "000000000").substr(0, 9);
   const Timestamp ns = (whole.empty() ? 0 : std::stoll(whole)) * 1000000000LL + std::stoll(frac);
   out = negative ? -ns : ns;

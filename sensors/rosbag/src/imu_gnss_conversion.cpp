@@ -1,3 +1,4 @@
+#include <Eigen/Cholesky>
 #include <cmath>
 
 #include "lvio/ros1/conversions.hpp"
@@ -65,9 +66,13 @@ std::optional<GnssFix> to_fix(const sensor_msgs::NavSatFix& msg, double default_
       error = "unknown position_covariance_type " + std::to_string(msg.position_covariance_type);
       return std::nullopt;
   }
-  if (!f.covariance_enu.allFinite() || !(f.covariance_enu.diagonal().minCoeff() > 0)) {
-    error = "position covariance is not finite and positive (diagonal " + std::to_string(f.covariance_enu(0, 0)) +
-            ", " + std::to_string(f.covariance_enu(1, 1)) + ", " + std::to_string(f.covariance_enu(2, 2)) + " m²)";
+  // A covariance is symmetric positive definite; anything else makes the GPS factor's square-root information
+  // undefined.
+  const Eigen::Matrix3d& C = f.covariance_enu;
+  if (!C.allFinite() || !(C.diagonal().minCoeff() > 0) || !C.isApprox(C.transpose(), 1e-9) ||
+      Eigen::LLT<Eigen::Matrix3d>(C).info() != Eigen::Success) {
+    error = "position covariance is not symmetric positive definite (diagonal " + std::to_string(C(0, 0)) + ", " +
+            std::to_string(C(1, 1)) + ", " + std::to_string(C(2, 2)) + " m²)";
     return std::nullopt;
   }
   return f;

@@ -208,7 +208,14 @@ TEST(FixConversion, StatusAndCovarianceTypes) {
 
   EXPECT_FALSE(
       to_fix(fix_msg(kStamp, 48, 11, 500, NavSatStatus::STATUS_FIX, NavSatFix::COVARIANCE_TYPE_KNOWN, {}), 5.0, error));
-  EXPECT_NE(error.find("not finite and positive"), std::string::npos) << error;
+  EXPECT_NE(error.find("not symmetric positive definite"), std::string::npos) << error;
+  // Found by fuzz_ros_messages: a "known" covariance that is not symmetric, or not positive definite.
+  for (const std::array<double, 9>& c : {std::array<double, 9>{4, 1, 0, 0, 4, 0, 0, 0, 9},
+                                         std::array<double, 9>{1, 2, 0, 2, 1, 0, 0, 0, 1}}) {
+    EXPECT_FALSE(to_fix(fix_msg(kStamp, 48, 11, 500, NavSatStatus::STATUS_FIX, NavSatFix::COVARIANCE_TYPE_KNOWN, c),
+                        5.0, error));
+    EXPECT_NE(error.find("not symmetric positive definite"), std::string::npos) << error;
+  }
   EXPECT_FALSE(to_fix(fix_msg(kStamp, 48, 11, 500, 5, NavSatFix::COVARIANCE_TYPE_UNKNOWN, {}), 5.0, error));
   EXPECT_EQ(error, "unknown fix status 5");
   EXPECT_FALSE(to_fix(fix_msg(kStamp, 95, 11, 500, 0, NavSatFix::COVARIANCE_TYPE_UNKNOWN, {}), 5.0, error));
