@@ -75,6 +75,7 @@ std::optional<GnssFix> to_fix(const sensor_msgs::NavSatFix& msg, double default_
             std::to_string(C(1, 1)) + ", " + std::to_string(C(2, 2)) + " m²)";
     return std::nullopt;
   }
+  f.covariance_enu = (0.5 * C + 0.5 * C.transpose()).eval();  // exactly symmetric; eval: C is f.covariance_enu
   return f;
 }
 

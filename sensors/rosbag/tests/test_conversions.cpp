@@ -216,6 +216,12 @@ TEST(FixConversion, StatusAndCovarianceTypes) {
                         5.0, error));
     EXPECT_NE(error.find("not symmetric positive definite"), std::string::npos) << error;
   }
+  // A file's rounding leaves a covariance a little asymmetric: accepted, and made exactly symmetric.
+  f = to_fix(fix_msg(kStamp, 48, 11, 500, NavSatStatus::STATUS_FIX, NavSatFix::COVARIANCE_TYPE_KNOWN,
+                     {4, 1 + 1e-12, 0, 1, 4, 0, 0, 0, 9}),
+             5.0, error);
+  ASSERT_TRUE(f) << error;
+  EXPECT_EQ(f->covariance_enu, f->covariance_enu.transpose());
   EXPECT_FALSE(to_fix(fix_msg(kStamp, 48, 11, 500, 5, NavSatFix::COVARIANCE_TYPE_UNKNOWN, {}), 5.0, error));
   EXPECT_EQ(error, "unknown fix status 5");
   EXPECT_FALSE(to_fix(fix_msg(kStamp, 95, 11, 500, 0, NavSatFix::COVARIANCE_TYPE_UNKNOWN, {}), 5.0, error));
