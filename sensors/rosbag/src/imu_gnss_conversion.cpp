@@ -67,15 +67,18 @@ std::optional<GnssFix> to_fix(const sensor_msgs::NavSatFix& msg, double default_
       return std::nullopt;
   }
   // A covariance is symmetric positive definite; anything else makes the GPS factor's square-root information
-  // undefined.
-  const Eigen::Matrix3d& C = f.covariance_enu;
-  if (!C.allFinite() || !(C.diagonal().minCoeff() > 0) || !C.isApprox(C.transpose(), 1e-9) ||
-      Eigen::LLT<Eigen::Matrix3d>(C).info() != Eigen::Success) {
+  // undefined. Within rounding of symmetric is accepted, and made exactly symmetric before the test.
+  const Eigen::Matrix3d C = f.covariance_enu;
+  bool valid = C.allFinite() && C.diagonal().minCoeff() > 0 && C.isApprox(C.transpose(), 1e-9);
+  if (valid) {
+    f.covariance_enu = 0.5 * C + 0.5 * C.transpose();
+    valid = Eigen::LLT<Eigen::Matrix3d>(f.covariance_enu).info() == Eigen::Success;
+  }
+  if (!valid) {
     error = "position covariance is not symmetric positive definite (diagonal " + std::to_string(C(0, 0)) + ", " +
             std::to_string(C(1, 1)) + ", " + std::to_string(C(2, 2)) + " m²)";
     return std::nullopt;
   }
-  f.covariance_enu = (0.5 * C + 0.5 * C.transpose()).eval();  // exactly symmetric; eval: C is f.covariance_enu
   return f;
 }
 
