@@ -216,8 +216,10 @@ class GpsPlugin final : public Plugin {
       return true;
     }
     ctx_->diagnostics().count("rejected_gate");
-    outcome(m.fix.stamp, true);
-    if (++rejected_in_a_row_ < o_.max_rejections) return false;
+    if (++rejected_in_a_row_ < o_.max_rejections) {
+      outcome(m.fix.stamp, true);
+      return false;
+    }
     // Either the fixes or the estimate went wrong for a while. Rejecting forever would leave the estimate to
     // drift, so the fixes get the benefit of the doubt until the estimate has settled on them again.
     ctx_->diagnostics().warn("gate_reset", "GPS gate reset after " + std::to_string(rejected_in_a_row_) +
