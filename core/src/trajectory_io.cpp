@@ -117,8 +117,7 @@ Timestamp stamp_of(const std::string& s, const std::string& where) {
 }  // namespace
 
 bool parse_stamp(const std::string& text, Timestamp& out) {
-  // Nanoseconds in 64 bits reach ±9.22e9 s (the year 2262); beyond, a stamp is not representable.
-  constexpr double kMaxSeconds = 9.2e9;
+  constexpr double kMaxSeconds = static_cast<double>(kMaxTimestampSeconds);
   std::string s = text;
   bool negative = false;
   if (!s.empty() && (s[0] == '-' || s[0] == '+')) {

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <any>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <variant>
@@ -13,6 +14,9 @@ namespace lvio {
 
 // Nanoseconds in the source's own clock. Integer so that stamps round-trip exactly into the output files.
 using Timestamp = std::int64_t;
+// The whole seconds a Timestamp holds either side of 0 (±9.22e9 s: the years 1678 to 2262); readers reject stamps
+// beyond, whose conversion would overflow.
+inline constexpr std::int64_t kMaxTimestampSeconds = std::numeric_limits<Timestamp>::max() / 1'000'000'000 - 1;
 inline double to_seconds(Timestamp t) { return static_cast<double>(t) * 1e-9; }
 inline Timestamp from_seconds(double s) { return static_cast<Timestamp>(s * 1e9 + (s >= 0 ? 0.5 : -0.5)); }
 

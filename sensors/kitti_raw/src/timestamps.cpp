@@ -3,7 +3,6 @@
 #include <cctype>
 #include <cstdio>
 #include <ctime>
-#include <limits>
 
 #include "lvio/sensors/dataset_files.hpp"
 
@@ -54,9 +53,7 @@ bool parse_kitti_stamp(const std::string& raw, Timestamp& out) {
   tm.tm_sec = second;
   const std::time_t seconds = timegm(&tm);
   if (tm.tm_mday != day) return false;  // timegm normalised an impossible date such as 02-31
-  // Nanoseconds in 64 bits reach 1677 to 2262.
-  constexpr std::time_t kLimit = std::numeric_limits<Timestamp>::max() / 1000000000LL - 1;
-  if (seconds > kLimit || seconds < -kLimit) return false;
+  if (seconds > kMaxTimestampSeconds || seconds < -kMaxTimestampSeconds) return false;
   out = static_cast<Timestamp>(seconds) * 1000000000LL + nanos;
   return true;
 }
