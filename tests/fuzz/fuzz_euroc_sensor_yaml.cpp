@@ -7,12 +7,6 @@
 
 namespace {
 
-bool rigid(const Eigen::Isometry3d& T) {
-  const Eigen::Matrix3d R = T.linear();
-  return T.matrix().allFinite() && (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < 1e-6 &&
-         R.determinant() > 0;
-}
-
 bool positive(double v) { return v > 0 && std::isfinite(v); }
 
 }  // namespace
@@ -22,18 +16,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string path = dir.write("sensor.yaml", std::string(reinterpret_cast<const char*>(data), size));
   LVIO_FUZZ_EXPECT_NAMED({path}, {
     const auto cam = lvio::euroc::read_camera_yaml(path);
-    const auto& k = cam.intrinsics;
-    LVIO_FUZZ_CHECK(rigid(cam.T_BS));
-    LVIO_FUZZ_CHECK(k.width > 0 && k.height > 0 && positive(k.fx) && positive(k.fy));
-    LVIO_FUZZ_CHECK(std::isfinite(k.cx) && std::isfinite(k.cy) && positive(cam.rate_hz));
+    LVIO_FUZZ_CHECK(lvio::fuzz::is_rigid(cam.T_BS));
+    LVIO_FUZZ_CHECK(lvio::fuzz::is_usable(cam.intrinsics));
+    LVIO_FUZZ_CHECK(positive(cam.rate_hz));
   });
   LVIO_FUZZ_EXPECT_NAMED({path}, {
     const auto imu = lvio::euroc::read_imu_yaml(path);
     const auto& n = imu.noise;
     for (double v : {n.accel_noise_density, n.gyro_noise_density, n.accel_random_walk, n.gyro_random_walk, n.rate_hz})
       LVIO_FUZZ_CHECK(positive(v));
-    LVIO_FUZZ_CHECK(rigid(imu.T_BS));
+    LVIO_FUZZ_CHECK(lvio::fuzz::is_rigid(imu.T_BS));
   });
-  LVIO_FUZZ_EXPECT_NAMED({path}, LVIO_FUZZ_CHECK(rigid(lvio::euroc::read_sensor_pose(path))));
+  LVIO_FUZZ_EXPECT_NAMED({path}, LVIO_FUZZ_CHECK(lvio::fuzz::is_rigid(lvio::euroc::read_sensor_pose(path))));
   return 0;
 }

@@ -8,19 +8,11 @@
 
 namespace {
 
-bool rigid(const Eigen::Isometry3d& T) {
-  const Eigen::Matrix3d R = T.linear();
-  return T.matrix().allFinite() && (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < 1e-6 &&
-         R.determinant() > 0;
-}
-
 bool usable(const lvio::Calibration& c) {
   for (const auto& [name, ch] : c.channels) {
-    if (!rigid(ch.T_body_sensor) || !rigid(ch.T_left_right)) return false;
+    if (!lvio::fuzz::is_rigid(ch.T_body_sensor) || !lvio::fuzz::is_rigid(ch.T_left_right)) return false;
     for (const lvio::CameraIntrinsics& k : ch.cameras)
-      if (k.width <= 0 || k.height <= 0 || !(k.fx > 0) || !(k.fy > 0) || !std::isfinite(k.fx) ||
-          !std::isfinite(k.fy) || !std::isfinite(k.cx) || !std::isfinite(k.cy))
-        return false;
+      if (!lvio::fuzz::is_usable(k)) return false;
     for (const auto& [key, v] : ch.values)
       if (!std::isfinite(v)) return false;
   }

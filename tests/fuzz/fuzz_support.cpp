@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -63,6 +64,17 @@ void expect_error_naming(const std::exception& e, const std::vector<std::string>
       if (!n.empty() && what.find(n) != std::string::npos) return;
   std::fprintf(stderr, "fuzz finding: an error that is not a runtime_error naming its file: %s\n", what.c_str());
   std::abort();
+}
+
+bool is_rigid(const Eigen::Isometry3d& T) {
+  const Eigen::Matrix3d R = T.linear();
+  return T.matrix().allFinite() && (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < 1e-6 &&
+         R.determinant() > 0;
+}
+
+bool is_usable(const CameraIntrinsics& k) {
+  return k.width > 0 && k.height > 0 && k.fx > 0 && k.fy > 0 && std::isfinite(k.fx) && std::isfinite(k.fy) &&
+         std::isfinite(k.cx) && std::isfinite(k.cy);
 }
 
 void fail(const char* property, const char* file, int line) {

@@ -5,11 +5,14 @@
 // -fork and -jobs run several). A reader may reject the input only with a std::runtime_error that names the file
 // it read: the one-line message the quality bar asks for. Any other exception, an error naming no file, a crash,
 // a sanitizer report or a hang is a finding.
+#include <Eigen/Geometry>
 #include <cstddef>
 #include <cstdint>
 #include <exception>
 #include <string>
 #include <vector>
+
+#include "lvio/calibration.hpp"
 
 namespace lvio::fuzz {
 
@@ -33,6 +36,11 @@ std::vector<std::string> split_input(const std::uint8_t* data, std::size_t size,
 // The rule above: returns if `e` is a std::runtime_error whose message contains one of `names`, and aborts with
 // the message otherwise, so that libFuzzer records the input.
 void expect_error_naming(const std::exception& e, const std::vector<std::string>& names);
+
+// What an accepted input must give: a finite rigid transform (rotation orthonormal to 1e-6, no reflection), and a
+// camera with a positive image size, positive finite focal lengths and a finite principal point.
+bool is_rigid(const Eigen::Isometry3d& T);
+bool is_usable(const CameraIntrinsics& k);
 
 // Prints the broken property and aborts, so that libFuzzer records the input.
 [[noreturn]] void fail(const char* property, const char* file, int line);

@@ -9,11 +9,7 @@
 namespace {
 
 void check(const std::vector<lvio::StampedPose>& poses) {
-  for (const lvio::StampedPose& p : poses) {
-    const Eigen::Matrix3d R = p.pose.linear();
-    LVIO_FUZZ_CHECK(p.pose.matrix().allFinite());
-    LVIO_FUZZ_CHECK((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() <= 1e-6 && R.determinant() > 0);
-  }
+  for (const lvio::StampedPose& p : poses) LVIO_FUZZ_CHECK(lvio::fuzz::is_rigid(p.pose));
 }
 
 }  // namespace
