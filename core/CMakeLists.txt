@@ -3,6 +3,8 @@ add_library(lvio_core SHARED
   src/diagnostics.cpp
   src/factor_graph.cpp
   src/factor_graph_apply.cpp
+  src/factor_graph_gather.cpp
+  src/factor_graph_index.cpp
   src/marginalization.cpp
   src/factor_graph_solve.cpp
   src/window_departures.cpp

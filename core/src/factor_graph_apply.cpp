@@ -105,7 +105,7 @@ void FactorGraph::apply(const Transaction& tx) {
     if (g.behind_window(entry)) continue;  // on states no local solve frees again: nothing would use it
     g.insert_factor(f.id, std::move(entry));
   }
-  for (FactorId id : tx.removed_factors()) g.erase_factor(id);
+  g.erase_factors(tx.removed_factors());
   for (VariableId id : tx.removed_variables()) {
     g.variables.erase(id);
     g.drop_factors_touching(id, VariableRef::Kind::Variable);

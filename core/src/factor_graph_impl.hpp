@@ -46,6 +46,27 @@ std::optional<Eigen::Matrix<double, 6, 6>> relative_information(ceres::Problem& 
 // loop or GPS factor overrides.
 Eigen::Matrix<double, 6, 6> default_departure_information();
 
+// What a local solve reads of the graph, copied under the lock: the solve runs unlocked on it while plugins keep
+// adding factors.
+struct WindowCopy {
+  struct Residual {
+    FactorId id;
+    int family;  // its index in family_names
+    std::shared_ptr<ceres::CostFunction> cost;
+    std::size_t refs_at, refs_size;  // its blocks in `refs`
+  };
+  std::set<KeyframeId> free;
+  std::optional<Eigen::Quaterniond> leaving_predecessor;  // of the oldest free keyframe, when the window is full
+  std::map<std::string, FamilyOptions> families;
+  std::vector<std::string> family_names;  // the keys of `families`
+  std::vector<Residual> residuals;        // in id order
+  std::vector<VariableRef> refs;          // every residual's blocks, one after another
+  SolveBlocks blocks;
+  std::vector<VariableRef> touched;  // the keys of `blocks`, in the same order
+  // Keeps manifolds alive for the unlocked solve even if a plugin removes their variable meanwhile.
+  std::vector<std::shared_ptr<ceres::Manifold>> manifold_owners;
+};
+
 struct FactorGraph::Impl {
   struct KeyframeEntry {
     KeyframeState meta;
@@ -89,10 +110,17 @@ struct FactorGraph::Impl {
   bool exists(const VariableRef& r) const {
     return r.kind == VariableRef::Kind::Keyframe ? keyframes.count(r.id) > 0 : variables.count(r.id) > 0;
   }
-  // Which factors touch each keyframe or variable: a local solve gathers its factors from the window's keyframes,
-  // and removing a landmark must not scan every factor (a keyframe retires hundreds of them).
+  // Which factors touch each keyframe or variable, sorted by id, with their entries (a std::map's nodes stay put).
+  // A local solve gathers its factors from the window's keyframes' lists, and removing a landmark must not scan
+  // every factor. Vectors, not node sets: a solve reads tens of thousands of ids, and a node walk misses the cache
+  // at every step. Ids are taken when a transaction is built and applied soon after, so inserts nearly append.
   using Owner = std::pair<VariableRef::Kind, std::uint64_t>;
-  std::map<Owner, std::set<FactorId>> factors_of;
+  struct Indexed {
+    FactorId id;
+    const FactorEntry* entry;
+  };
+  using FactorList = std::vector<Indexed>;
+  std::map<Owner, FactorList> factors_of;
   // Factors on plugin variables alone (a landmark's stereo depth prior, say), by variable; they join a local solve
   // when all their variables are in it, or when those variables hang on no keyframe at all ("floating").
   std::map<VariableId, std::set<FactorId>> variable_only_of;
@@ -121,66 +149,19 @@ struct FactorGraph::Impl {
     }
     return any;
   }
-  void link(const VariableRef& r, int delta) {
-    int& n = keyframe_links[r.id];
-    const bool was_unlinked = n == 0;
-    n += delta;
-    if (was_unlinked == (n == 0)) return;
-    auto vo = variable_only_of.find(r.id);
-    if (vo == variable_only_of.end()) return;
-    for (FactorId f : vo->second) {
-      if (n != 0) floating.erase(f);
-      else if (all_unlinked(factors.at(f))) floating.insert(f);
-    }
-  }
-
-  void insert_factor(FactorId id, FactorEntry entry) {
-    for (const VariableRef& r : entry.refs) factors_of[{r.kind, r.id}].insert(id);
-    const bool only_variables = variables_only(entry);
-    if (only_variables) {
-      for (const VariableRef& r : entry.refs) variable_only_of[r.id].insert(id);
-      if (all_unlinked(entry)) floating.insert(id);
-    }
-    auto& stored = factors.emplace(id, std::move(entry)).first->second;
-    if (!only_variables)
-      for (const VariableRef& r : stored.refs)
-        if (r.kind == VariableRef::Kind::Variable) link(r, +1);
-  }
-  // `retiring`: the factor leaves with the past, so its variables stay linked to keyframes.
-  void erase_factor(FactorId id, bool retiring = false) {
-    auto it = factors.find(id);
-    if (it == factors.end()) return;
-    const bool only_variables = variables_only(it->second);
-    for (const VariableRef& r : it->second.refs) {
-      auto owner = factors_of.find({r.kind, r.id});
-      if (owner != factors_of.end()) {
-        owner->second.erase(id);
-        if (owner->second.empty()) factors_of.erase(owner);
-      }
-      if (r.kind != VariableRef::Kind::Variable) continue;
-      if (only_variables) {
-        auto vo = variable_only_of.find(r.id);
-        if (vo != variable_only_of.end()) {
-          vo->second.erase(id);
-          if (vo->second.empty()) variable_only_of.erase(vo);
-        }
-      } else if (!retiring) {
-        link(r, -1);
-      }
-    }
-    floating.erase(id);
-    factors.erase(it);
-  }
-  void drop_factors_touching(std::uint64_t id, VariableRef::Kind kind) {
-    auto owner = factors_of.find({kind, id});
-    if (owner == factors_of.end()) return;
-    const std::set<FactorId> ids = owner->second;  // erase_factor edits the index
-    for (FactorId f : ids) erase_factor(f);
-    if (kind == VariableRef::Kind::Variable) keyframe_links.erase(id);
-  }
+  // The factor index (factor_graph_index.cpp).
+  void link(const VariableRef& r, int delta);
+  void insert_factor(FactorId id, FactorEntry entry);
+  // `retiring`: the factors leave with the past, so their variables stay linked to keyframes. Ids not in the graph
+  // are skipped.
+  void erase_factors(const std::vector<FactorId>& ids, bool retiring = false);
+  void erase_factor(FactorId id) { erase_factors({id}); }
+  void drop_factors_touching(std::uint64_t id, VariableRef::Kind kind);
   // Frees the factors of keyframes that fell behind `oldest_free`, the oldest keyframe of this local solve (the
   // window only moves forward: keyframes are added newest last), and says which keyframes left, for the pose graph.
   std::vector<WindowDeparture> retire_before(KeyframeId oldest_free);
+  // Slides the window to the newest keyframes and copies what its solve needs (factor_graph_gather.cpp).
+  WindowCopy copy_window(const SolverSettings& settings, SolveReport& report);
   // Information of a keyframe relative to its predecessor, kept from the last full-window solve in which it was the
   // oldest free keyframe, until it leaves.
   std::map<KeyframeId, Eigen::Matrix<double, 6, 6>> window_information;

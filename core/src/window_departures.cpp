@@ -76,9 +76,9 @@ std::vector<WindowDeparture> FactorGraph::Impl::retire_before(KeyframeId oldest_
     auto owner = factors_of.find({VariableRef::Kind::Keyframe, kf->first});
     if (owner == factors_of.end()) continue;
     std::vector<FactorId> dead;
-    for (FactorId f : owner->second)
-      if (behind_window(factors.at(f))) dead.push_back(f);
-    for (FactorId f : dead) erase_factor(f, true);
+    for (const Indexed& f : owner->second)
+      if (behind_window(*f.entry)) dead.push_back(f.id);
+    erase_factors(dead, true);
   }
   return departures;
 }

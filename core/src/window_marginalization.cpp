@@ -62,9 +62,8 @@ void FactorGraph::Impl::marginalize_before(KeyframeId oldest_free, bool anchor_f
   for (auto kf = keyframes.lower_bound(retired_below); kf != keyframes.end() && kf->first < oldest_free; ++kf) {
     auto owner = factors_of.find({VariableRef::Kind::Keyframe, kf->first});
     if (owner == factors_of.end()) continue;
-    for (FactorId id : owner->second) {
-      const FactorEntry& f = factors.at(id);
-      const FamilyOptions& o = families.at(f.family);
+    for (const auto& [id, f] : owner->second) {
+      const FamilyOptions& o = families.at(f->family);
       if (priors.count(id) || (o.marginalize && o.in_local && o.weight > 0)) used.insert(id);
     }
   }
@@ -126,10 +125,8 @@ void FactorGraph::Impl::marginalize_before(KeyframeId oldest_free, bool anchor_f
     marginalization_failures.push_back(e.what());
     return;
   }
-  for (FactorId id : consumed) {
-    erase_factor(id);
-    priors.erase(id);
-  }
+  erase_factors(consumed);
+  for (FactorId id : consumed) priors.erase(id);
   if (!prior) return;
   std::vector<VariableRef> refs;
   for (const double* block : prior->kept_blocks()) refs.push_back(ref_of.at(block));
@@ -142,9 +139,9 @@ void FactorGraph::Impl::drop_priors_touching(const VariableRef& r) {
   auto owner = factors_of.find({r.kind, r.id});
   if (owner == factors_of.end()) return;
   std::vector<FactorId> gone;
-  for (FactorId id : owner->second) {
+  for (const auto& [id, f] : owner->second) {
     if (!priors.count(id)) continue;
-    const auto& refs = factors.at(id).refs;
+    const auto& refs = f->refs;
     if (std::find(refs.begin(), refs.end(), r) != refs.end()) gone.push_back(id);
   }
   for (FactorId id : gone) {
