@@ -27,7 +27,11 @@ bool BatchedCost::Evaluate(double const* const* parameters, double* residuals, d
   const std::size_t blocks = sizes.size();
   std::array<double*, kMaxBlocks> member_jacobians{};
   int row = 0;
-  for (const ceres::CostFunction* m : members_) {
+  for (std::size_t index = 0; index < members_.size(); ++index) {
+    // Members are separate heap objects, factors made at different times: the next one is fetched while this one
+    // evaluates, as waiting for it took longer than the loss below.
+    if (index + 1 < members_.size()) __builtin_prefetch(members_[index + 1]);
+    const ceres::CostFunction* m = members_[index];
     const int n = m->num_residuals();
     double* r = residuals + row;
     // Block j's Jacobian is row-major, num_residuals × sizes[j]: a member's rows are a contiguous slice of it.

@@ -64,10 +64,6 @@ WindowCopy FactorGraph::Impl::copy_window(const SolverSettings& settings, SolveR
     window.swap(merged);
   }
   window.erase(std::unique(window.begin(), window.end(), same_id), window.end());
-  std::vector<Indexed> chosen, extra;
-  chosen.reserve(window.size());
-  for (const Indexed& x : window)
-    if (wanted[family_number(*x.entry)]) chosen.push_back(x);
 
   // A window's factors name a few dozen keyframe blocks tens of thousands of times, and variables a few times
   // each: the keyframe blocks go to a small sorted vector searched in place, the variables to one sorted once.
@@ -89,8 +85,24 @@ WindowCopy FactorGraph::Impl::copy_window(const SolverSettings& settings, SolveR
     w.touched.assign(keyframe_blocks.begin(), keyframe_blocks.end());
     w.touched.insert(w.touched.end(), variable_blocks.begin(), variable_blocks.end());
   };
-  for (const Indexed& c : chosen) note(c.entry->refs);
+  auto copy = [&](const Indexed& x, int family) {
+    const FactorEntry& f = *x.entry;
+    w.residuals.push_back({x.id, family, f.cost, w.refs.size(), f.refs.size()});
+    w.refs.insert(w.refs.end(), f.refs.begin(), f.refs.end());
+    note(f.refs);
+  };
+  // One pass over the window's entries, which sit in the factor map's nodes, each with its blocks in a vector of
+  // its own: two dependent cache misses per factor, so the pass asks for entries and their blocks a few ahead.
+  w.residuals.reserve(window.size());
+  constexpr std::size_t kAhead = 8;
+  for (std::size_t i = 0; i < window.size(); ++i) {
+    if (i + 2 * kAhead < window.size()) __builtin_prefetch(window[i + 2 * kAhead].entry);
+    if (i + kAhead < window.size()) __builtin_prefetch(window[i + kAhead].entry->refs.data());
+    const int family = family_number(*window[i].entry);
+    if (wanted[family]) copy(window[i], family);
+  }
   collect_touched();
+  std::vector<Indexed> extra;
   auto is_touched = [&](const VariableRef& v) { return std::binary_search(w.touched.begin(), w.touched.end(), v); };
   for (const VariableRef& r : w.touched) {
     if (r.kind != VariableRef::Kind::Variable) continue;
@@ -108,17 +120,7 @@ WindowCopy FactorGraph::Impl::copy_window(const SolverSettings& settings, SolveR
   // Factors enter the problem in id order, whichever index found them.
   std::sort(extra.begin(), extra.end(), by_id);
   extra.erase(std::unique(extra.begin(), extra.end(), same_id), extra.end());
-  w.residuals.reserve(chosen.size() + extra.size());
-  auto copy = [&](const Indexed& x) {
-    const FactorEntry& f = *x.entry;
-    w.residuals.push_back({x.id, family_number(f), f.cost, w.refs.size(), f.refs.size()});
-    w.refs.insert(w.refs.end(), f.refs.begin(), f.refs.end());
-  };
-  for (const Indexed& x : chosen) copy(x);
-  for (const Indexed& x : extra) {
-    copy(x);
-    note(x.entry->refs);  // the chosen factors' blocks are noted already
-  }
+  for (const Indexed& x : extra) copy(x, family_number(*x.entry));
   collect_touched();
 
   for (const VariableRef& r : w.touched) {

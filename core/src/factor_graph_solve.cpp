@@ -76,37 +76,43 @@ SolveReport FactorGraph::solve_local() {
   std::vector<std::size_t> order(residuals.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
   std::sort(order.begin(), order.end(), key_less);
-  std::vector<std::vector<std::size_t>> groups;
+  // A group is a run of `order`; its members are in index order, as key_less ends on the index.
+  struct Group {
+    std::size_t begin, end;
+  };
+  std::vector<Group> groups;
   for (std::size_t k = 0; k < order.size(); ++k) {
     const std::size_t i = order[k];
     const std::size_t j = k > 0 ? order[k - 1] : i;
     const bool same = k > 0 && residuals[i].family == residuals[j].family &&
                       std::equal(blocks_of(i), blocks_of(i) + residuals[i].refs_size, blocks_of(j),
                                  blocks_of(j) + residuals[j].refs_size);
-    if (!same) groups.emplace_back();
-    groups.back().push_back(i);
+    if (same) groups.back().end = k + 1;
+    else groups.push_back({k, k + 1});
   }
   // In the order of their first members, as the residuals came.
-  std::sort(groups.begin(), groups.end(), [](const auto& a, const auto& b) { return a.front() < b.front(); });
+  std::sort(groups.begin(), groups.end(),
+            [&](const Group& a, const Group& b) { return order[a.begin] < order[b.begin]; });
   std::vector<std::unique_ptr<BatchedCost>> batches;
   std::vector<ceres::ResidualBlockId> group_block;
   std::vector<std::size_t> group_index(residuals.size());
-  for (const std::vector<std::size_t>& group : groups) {
-    const WindowCopy::Residual& first = residuals[group.front()];
+  for (const Group& g : groups) {
+    const auto members_begin = order.begin() + g.begin, members_end = order.begin() + g.end;
+    const WindowCopy::Residual& first = residuals[order[g.begin]];
     const ceres::LossFunction* loss = loss_of[first.family];
-    double* const* group_blocks = blocks_of(group.front());
+    double* const* group_blocks = blocks_of(order[g.begin]);
     const int n_blocks = static_cast<int>(first.refs_size);
     ceres::ResidualBlockId id;
-    if (group.size() == 1) {
+    if (g.end - g.begin == 1) {
       id = problem.AddResidualBlock(first.cost.get(), const_cast<ceres::LossFunction*>(loss), group_blocks, n_blocks);
     } else {
       std::vector<const ceres::CostFunction*> members;
-      members.reserve(group.size());
-      for (std::size_t i : group) members.push_back(residuals[i].cost.get());
+      members.reserve(g.end - g.begin);
+      for (auto i = members_begin; i != members_end; ++i) members.push_back(residuals[*i].cost.get());
       batches.push_back(std::make_unique<BatchedCost>(std::move(members), loss));
       id = problem.AddResidualBlock(batches.back().get(), nullptr, group_blocks, n_blocks);
     }
-    for (std::size_t i : group) group_index[i] = group_block.size();
+    for (auto i = members_begin; i != members_end; ++i) group_index[*i] = group_block.size();
     group_block.push_back(id);
   }
 

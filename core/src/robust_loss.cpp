@@ -26,15 +26,24 @@ std::map<std::string, FamilyStats> family_stats(const std::vector<std::pair<cons
                                                 const FamilyLosses& losses) {
   std::map<std::string, FamilyStats> stats;
   double total_weighted = 0;
+  // Costs come in runs of one family, named by one string: the lookups are made when the name changes.
+  const std::string* last = nullptr;
+  const ceres::LossFunction* loss = nullptr;
+  FamilyStats* current = nullptr;
   for (const auto& [family, cost] : costs) {
+    if (family != last && (!last || *family != *last)) {
+      loss = losses.at(*family).get();
+      current = &stats[*family];
+    }
+    last = family;
     // What Ceres' apply_loss evaluation gives, ½ρ(s) at s = ‖f‖² = 2·cost, without evaluating the factor again.
     double weighted = cost;
-    if (const ceres::LossFunction* loss = losses.at(*family).get()) {
+    if (loss) {
       double rho[3];
       loss->Evaluate(2.0 * cost, rho);
       weighted = 0.5 * rho[0];
     }
-    FamilyStats& s = stats[*family];
+    FamilyStats& s = *current;
     s.count += 1;
     s.mean_cost += cost;
     s.max_cost = std::max(s.max_cost, cost);
