@@ -108,9 +108,9 @@ WindowCopy FactorGraph::Impl::copy_window(const SolverSettings& settings, SolveR
     if (r.kind != VariableRef::Kind::Variable) continue;
     auto vo = variable_only_of.find(r.id);
     if (vo == variable_only_of.end()) continue;
-    for (FactorId id : vo->second) {
-      const FactorEntry& f = factors.at(id);
-      if (wanted[family_number(f)] && std::all_of(f.refs.begin(), f.refs.end(), is_touched)) extra.push_back({id, &f});
+    for (const Indexed& x : vo->second) {
+      const FactorEntry& f = *x.entry;
+      if (wanted[family_number(f)] && std::all_of(f.refs.begin(), f.refs.end(), is_touched)) extra.push_back(x);
     }
   }
   for (FactorId id : floating) {

@@ -123,7 +123,7 @@ struct FactorGraph::Impl {
   std::map<Owner, FactorList> factors_of;
   // Factors on plugin variables alone (a landmark's stereo depth prior, say), by variable; they join a local solve
   // when all their variables are in it, or when those variables hang on no keyframe at all ("floating").
-  std::map<VariableId, std::set<FactorId>> variable_only_of;
+  std::map<VariableId, FactorList> variable_only_of;
   std::map<VariableId, int> keyframe_links;  // factors touching the variable and a keyframe, retired ones included
   std::set<FactorId> floating;
   // Factors whose keyframes are all older than this can never be in a local solve again: they are freed.

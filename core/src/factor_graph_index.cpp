@@ -8,7 +8,18 @@ namespace lvio {
 
 namespace {
 
-bool id_less(const FactorGraph::Impl::Indexed& a, const FactorGraph::Impl::Indexed& b) { return a.id < b.id; }
+using Indexed = FactorGraph::Impl::Indexed;
+
+bool id_less(const Indexed& a, const Indexed& b) { return a.id < b.id; }
+
+void add(FactorGraph::Impl::FactorList& list, const Indexed& item) {
+  if (list.empty() || list.back().id < item.id) {
+    list.push_back(item);
+    return;
+  }
+  auto at = std::lower_bound(list.begin(), list.end(), item, id_less);
+  if (at == list.end() || at->id != item.id) list.insert(at, item);  // a factor naming one block twice is listed once
+}
 
 }  // namespace
 
@@ -19,27 +30,19 @@ void FactorGraph::Impl::link(const VariableRef& r, int delta) {
   if (was_unlinked == (n == 0)) return;
   auto vo = variable_only_of.find(r.id);
   if (vo == variable_only_of.end()) return;
-  for (FactorId f : vo->second) {
-    if (n != 0) floating.erase(f);
-    else if (all_unlinked(factors.at(f))) floating.insert(f);
+  for (const Indexed& f : vo->second) {
+    if (n != 0) floating.erase(f.id);
+    else if (all_unlinked(*f.entry)) floating.insert(f.id);
   }
 }
 
 void FactorGraph::Impl::insert_factor(FactorId id, FactorEntry entry) {
   const bool only_variables = variables_only(entry);
   auto& stored = factors.emplace(id, std::move(entry)).first->second;
-  for (const VariableRef& r : stored.refs) {
-    FactorList& list = factors_of[{r.kind, r.id}];
-    const Indexed item{id, &stored};
-    if (list.empty() || list.back().id < id) {
-      list.push_back(item);
-    } else {
-      auto at = std::lower_bound(list.begin(), list.end(), item, id_less);
-      if (at == list.end() || at->id != id) list.insert(at, item);  // a factor naming one block twice is listed once
-    }
-  }
+  const Indexed item{id, &stored};
+  for (const VariableRef& r : stored.refs) add(factors_of[{r.kind, r.id}], item);
   if (only_variables) {
-    for (const VariableRef& r : stored.refs) variable_only_of[r.id].insert(id);
+    for (const VariableRef& r : stored.refs) add(variable_only_of[r.id], item);
     if (all_unlinked(stored)) floating.insert(id);
   } else {
     for (const VariableRef& r : stored.refs)
@@ -61,8 +64,10 @@ void FactorGraph::Impl::erase_factors(const std::vector<FactorId>& ids, bool ret
       if (only_variables) {
         auto vo = variable_only_of.find(r.id);
         if (vo != variable_only_of.end()) {
-          vo->second.erase(id);
-          if (vo->second.empty()) variable_only_of.erase(vo);
+          auto& items = vo->second;
+          auto at = std::lower_bound(items.begin(), items.end(), Indexed{id, nullptr}, id_less);
+          if (at != items.end() && at->id == id) items.erase(at);
+          if (items.empty()) variable_only_of.erase(vo);
         }
       } else if (!retiring) {
         link(r, -1);
