@@ -61,6 +61,8 @@ class RouteIndex {
   double x0_ = 0, y0_ = 0;
   int nx_ = 0, ny_ = 0;
   std::vector<std::vector<int>> cells_;  // segment indices per cell
+  static constexpr int kFine = 4;
+  std::vector<std::vector<int>> fine_;  // the same on cells kFine times smaller, for the search
 };
 
 using Span = std::pair<double, double>;  // seconds from the sequence start, [first, second)
