@@ -9,6 +9,7 @@ add_library(lvio_fusion_sim STATIC
   scene.cpp
   ground.cpp
   town.cpp
+  route_index.cpp
   renderer.cpp
   camera.cpp
   lidar.cpp
