@@ -9,6 +9,7 @@
 graph:
   window_size: 30              # keyframes (3 s at 10 Hz): several GPS fixes per window
   anchor_first_keyframe: false # GPS fixes the world frame: it is local ENU at the first fix
+  old_keyframes: marginalize   # held fixed, keyframes that left with a wrong position hold the window there
 
 sources:
   kitti_raw:

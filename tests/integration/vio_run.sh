@@ -223,18 +223,20 @@ case "$case" in
     # texture_poor episode opened here on machine B; vio_sim_texture_poor's 8 s stretch checks that one opens.
     fm texture5 sim_stereo_imu 1.3
     # GPS with the vehicle motion model, the only GPS config: no lidar, and images (at one sample per pixel) only
-    # as the clock. Without odometry a 60 s blackout is 60 s of constant-velocity dead reckoning, and 20 %
-    # multipath still defeats the gate at times: the bounds guard today's figures, far from what a user needs.
+    # as the clock. Without odometry a 60 s blackout is 60 s of constant-velocity dead reckoning, whose error is
+    # the luck of the velocity it starts from (124 and 164 m for two versions of the same start), so its bound
+    # only guards against worse. 20 % multipath is 1.5x on this drive, 2.2x and 5.1x with --seed 2 and 3
+    # (docs/benchmarks.md, ninth session).
     sim fm_gps_clean --frames 1000 --without lidar --supersample 1
     "${score[@]}" --config "$src/configs/sim_gps.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
       --out "$work/fm_gps_clean" --check 'missing_poses==0' --check 'frames==1000' --check 'warnings:gps.fixes_rejected==0'
     sim fm_gps_blackout --frames 1000 --without lidar --supersample 1 --drop gps:20:80
     "${score[@]}" --config "$src/configs/sim_gps.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
-      --out "$work/fm_gps_blackout" --baseline "$work/fm_gps_clean" --check 'ate_ratio<=260' --check 'missing_poses==0' \
+      --out "$work/fm_gps_blackout" --baseline "$work/fm_gps_clean" --check 'ate_ratio<=400' --check 'missing_poses==0' \
       --check 'frames==1000' --check 'warnings:stream.gps.silent==1'
     sim fm_gps_multipath --frames 1000 --without lidar --supersample 1 --gps-outliers 0.2
     "${score[@]}" --config "$src/configs/sim_gps.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
-      --out "$work/fm_gps_multipath" --baseline "$work/fm_gps_clean" --check 'ate_ratio<=75' --check 'missing_poses==0' \
+      --out "$work/fm_gps_multipath" --baseline "$work/fm_gps_clean" --check 'ate_ratio<=2.5' --check 'missing_poses==0' \
       --check 'frames==1000' --check 'warnings:gps.fixes_rejected>=1'
     ;;
   *)

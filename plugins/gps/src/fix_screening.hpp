@@ -11,14 +11,21 @@
 namespace lvio::gps {
 
 // The fixes of the last kSpan. Used for fixes taken without the innovation gate (at the start, after a reset): a
-// fix must agree with at least half of them, moved by the estimated velocity, when there are two or more.
-// Multipath jumps are independent, so an outlier agrees with none of them and a good fix with all the good ones,
-// whatever the estimate's position is worth just then.
+// fix must agree with at least half of them, moved by a velocity, when there are two or more. Multipath jumps are
+// independent, so an outlier agrees with none of them and a good fix with all the good ones, whatever the
+// estimate's position is worth just then.
 class RecentFixes {
  public:
-  static constexpr double kSpan = 3.0;  // s: 30 fixes at 10 Hz, 3 at 1 Hz
+  static constexpr double kSpan = 3.0;      // s: 30 fixes at 10 Hz, 3 at 1 Hz
+  static constexpr double kBaseline = 1.0;  // s: the shortest time between two fixes that give a velocity
+  static constexpr std::size_t kPairs = 10;  // pairs for velocity(): 1.5 s of fixes at 10 Hz, never at 1 Hz
   // The χ² test of the gate, the velocity's uncertainty growing by `velocity_sigma` (m/s) per second apart.
   bool agrees(const EnuFix& fix, const Eigen::Vector3d& velocity_enu, double velocity_sigma, double chi2) const;
+  // The fixes' own velocity: per axis, the median over the pairs of fixes at least kBaseline apart; empty with
+  // fewer than kPairs pairs. A pair holding an outlier gives a wild velocity, and with one fix in five an outlier
+  // most pairs hold none, so the median is a good pair's. It needs no estimate: after a blackout the estimate's
+  // velocity is the dead reckoning's.
+  std::optional<Eigen::Vector3d> velocity() const;
   void remember(const EnuFix& fix);
 
  private:

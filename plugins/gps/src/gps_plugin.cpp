@@ -70,9 +70,11 @@ class GpsPlugin final : public Plugin {
     o_ = table().fill(p);
     ungated_left_ = o_.gate_after;
     spikes_.emplace(o_.max_speed);
+    // Squared, not robust: the spike filter, the gate and the consensus test decide which fixes are outliers, and
+    // a robust kernel on the fixes they let in caps the pull of good fixes exactly when the estimate is far from
+    // them, so that a prior or fixed keyframes holding it there win (docs/benchmarks.md, ninth session).
     FamilyOptions family;
-    family.loss = RobustLoss::Huber;
-    family.loss_scale = 3.0;
+    family.loss = RobustLoss::None;
     ctx.register_family("gps", family);               // the sliding window
     ctx.register_pose_graph_family("gps", family);  // every keyframe, in global optimizations
     // Without an anchored first keyframe nothing else fixes the world frame, so it is ENU itself.
@@ -160,20 +162,25 @@ class GpsPlugin final : public Plugin {
     }
     const bool agrees = agrees_with_recent(m);
     recent_.remember(m.fix);
-    if (ungated_left_ > 0) {
-      --ungated_left_;
+    if (ungated_left_ > 0 || unsettled_) {
+      if (ungated_left_ > 0) --ungated_left_;
       if (!agrees) {
         ctx_->diagnostics().count("rejected_consensus");
         outcome(m.fix.stamp, true);
         return;
       }
+      // The gate resumes with the first fix it would pass once the ungated count is spent: before that the
+      // estimate has not settled on the fixes, and the gate would turn the good ones away until it reset again.
+      unsettled_ = ungated_left_ > 0 || innovation(m).value_or(0.0) > o_.gate_chi2;
     } else if (!passes_gate(m)) {
       return;
     }
     add(m);
   }
 
+  // With the fixes' own velocity when they give one, else the estimate's.
   bool agrees_with_recent(const Match& m) const {
+    if (const auto v = recent_.velocity()) return recent_.agrees(m.fix, *v, o_.prediction_growth, o_.gate_chi2);
     const auto kf = ctx_->graph().keyframe(m.keyframe);
     const auto align = alignment_ ? ctx_->graph().variable_value(*alignment_) : std::nullopt;
     if (!kf || !align) return true;
@@ -198,10 +205,11 @@ class GpsPlugin final : public Plugin {
     ctx_->diagnostics().count("aligned");
   }
 
-  bool passes_gate(const Match& m) {
+  // The fix's squared Mahalanobis distance from the estimate's prediction; empty without an estimate.
+  std::optional<double> innovation(const Match& m) const {
     const auto kf = ctx_->graph().keyframe(m.keyframe);
     const auto align = ctx_->graph().variable_value(*alignment_);
-    if (!kf || !align) return false;
+    if (!kf || !align) return std::nullopt;
     const Eigen::Vector3d p = kf->position + kf->velocity * m.dt;
     const Eigen::Vector3d predicted =
         Eigen::AngleAxisd((*align)[0], Eigen::Vector3d::UnitZ()) * p + Eigen::Vector3d((*align)[1], (*align)[2], (*align)[3]);
@@ -210,8 +218,13 @@ class GpsPlugin final : public Plugin {
     // and a rejected outlier cannot lock the gate against the good fixes after it.
     const double sigma = o_.prediction_sigma + o_.prediction_growth * to_seconds(m.fix.stamp - last_accepted_);
     const Eigen::Matrix3d S = m.fix.cov + sigma * sigma * Eigen::Matrix3d::Identity();
-    const double d2 = r.dot(S.ldlt().solve(r));
-    if (d2 <= o_.gate_chi2) {
+    return r.dot(S.ldlt().solve(r));
+  }
+
+  bool passes_gate(const Match& m) {
+    const auto d2 = innovation(m);
+    if (!d2) return false;
+    if (*d2 <= o_.gate_chi2) {
       rejected_in_a_row_ = 0;
       return true;
     }
@@ -227,6 +240,7 @@ class GpsPlugin final : public Plugin {
     ctx_->diagnostics().count("gate_resets");
     rejected_in_a_row_ = 0;
     ungated_left_ = o_.gate_after - 1;
+    unsettled_ = true;
     return true;
   }
 
@@ -270,6 +284,7 @@ class GpsPlugin final : public Plugin {
   Timestamp last_accepted_ = 0;
   std::int64_t accepted_ = 0, rejected_in_a_row_ = 0;
   std::int64_t ungated_left_ = 0;  // fixes still to accept without the gate
+  bool unsettled_ = false;         // the ungated count is spent but the estimate is still off the fixes
   bool world_is_enu_ = false, aligned_ = false;
   std::optional<GeographicLib::LocalCartesian> origin_;
   std::optional<SpikeFilter> spikes_;
