@@ -46,7 +46,8 @@ const ParamTable<GpsOptions>& table() {
           .real("prediction_growth", &O::prediction_growth, "m/s", "growth of that uncertainty since the last accepted fix",
                 0, 1e4)
           .integer("gate_after", &O::gate_after, "fixes",
-                   "fixes accepted without the gate at the start and after a reset, while the estimate settles", 0, 1000000)
+                   "fixes accepted without the gate at the start and after a reset; the gate resumes with the first "
+                   "fix after them that it would pass", 0, 1000000)
           .integer("max_rejections", &O::max_rejections, "fixes", "consecutive rejections before the gate resets", 1, 1000000)
           .real("align_distance", &O::align_distance, "m", "travel before the world-to-ENU yaw is estimated", 0, 1e5)
           .integer("global_every", &O::global_every, "fixes", "request a global optimization this often", 1, 1000000)
