@@ -79,12 +79,14 @@ TEST_F(FusionHost, DemoWritesEveryOutput) {
 }
 
 TEST_F(FusionHost, RealtimeRateIsReported) {
-  const auto r = host(demo_ + " --rate 100 --quiet --set sources.synthetic.duration=10 --output " + out_.string());
+  // 10x: the pace, not the machine, sets the factor, also in a sanitized build on a loaded machine (at 100x a TSan
+  // build reached 66x). 10 s of data take 1 s.
+  const auto r = host(demo_ + " --rate 10 --quiet --set sources.synthetic.duration=10 --output " + out_.string());
   ASSERT_EQ(r.code, 0) << r.output;
   const auto summary = nlohmann::json::parse(std::ifstream(out_ / "summary.json"));
   EXPECT_EQ(summary["mode"], "realtime");
-  EXPECT_EQ(summary["rate"], 100.0);
-  EXPECT_NEAR(summary["realtime_factor"].get<double>(), 100.0, 30.0);
+  EXPECT_EQ(summary["rate"], 10.0);
+  EXPECT_NEAR(summary["realtime_factor"].get<double>(), 10.0, 3.0);
   EXPECT_TRUE(summary.contains("dropped_measurements"));
 }
 
