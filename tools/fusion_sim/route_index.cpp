@@ -19,24 +19,21 @@ RouteIndex::RouteIndex(std::vector<RoutePoint> points, double cell) : pts_(std::
   y0_ = lo.y() - cell_;
   nx_ = static_cast<int>((hi.x() - x0_) / cell_) + 2;
   ny_ = static_cast<int>((hi.y() - y0_) / cell_) + 2;
+  // Each segment is listed in every cell its bounding box touches, on the grid of cell_ and on the one kFine times
+  // finer over the same area (the search's).
+  auto list = [&](std::vector<std::vector<int>>& grid, double cell, int row) {
+    for (std::size_t i = 0; i + 1 < pts_.size(); ++i) {
+      const Eigen::Vector2d a = pts_[i].position.head<2>(), b = pts_[i + 1].position.head<2>();
+      const int cx0 = static_cast<int>((std::min(a.x(), b.x()) - x0_) / cell), cx1 = static_cast<int>((std::max(a.x(), b.x()) - x0_) / cell);
+      const int cy0 = static_cast<int>((std::min(a.y(), b.y()) - y0_) / cell), cy1 = static_cast<int>((std::max(a.y(), b.y()) - y0_) / cell);
+      for (int y = cy0; y <= cy1; ++y)
+        for (int x = cx0; x <= cx1; ++x) grid[static_cast<std::size_t>(y) * row + x].push_back(static_cast<int>(i));
+    }
+  };
   cells_.assign(static_cast<std::size_t>(nx_) * ny_, {});
-  for (std::size_t i = 0; i + 1 < pts_.size(); ++i) {
-    const Eigen::Vector2d a = pts_[i].position.head<2>(), b = pts_[i + 1].position.head<2>();
-    const int cx0 = static_cast<int>((std::min(a.x(), b.x()) - x0_) / cell_), cx1 = static_cast<int>((std::max(a.x(), b.x()) - x0_) / cell_);
-    const int cy0 = static_cast<int>((std::min(a.y(), b.y()) - y0_) / cell_), cy1 = static_cast<int>((std::max(a.y(), b.y()) - y0_) / cell_);
-    for (int y = cy0; y <= cy1; ++y)
-      for (int x = cx0; x <= cx1; ++x) cells_[static_cast<std::size_t>(y) * nx_ + x].push_back(static_cast<int>(i));
-  }
-  // The same segments on a grid kFine times finer, over the same area, for the search.
-  const double fine = cell_ / kFine;
+  list(cells_, cell_, nx_);
   fine_.assign(static_cast<std::size_t>(nx_) * ny_ * kFine * kFine, {});
-  for (std::size_t i = 0; i + 1 < pts_.size(); ++i) {
-    const Eigen::Vector2d a = pts_[i].position.head<2>(), b = pts_[i + 1].position.head<2>();
-    const int fx0 = static_cast<int>((std::min(a.x(), b.x()) - x0_) / fine), fx1 = static_cast<int>((std::max(a.x(), b.x()) - x0_) / fine);
-    const int fy0 = static_cast<int>((std::min(a.y(), b.y()) - y0_) / fine), fy1 = static_cast<int>((std::max(a.y(), b.y()) - y0_) / fine);
-    for (int y = fy0; y <= fy1; ++y)
-      for (int x = fx0; x <= fx1; ++x) fine_[static_cast<std::size_t>(y) * nx_ * kFine + x].push_back(static_cast<int>(i));
-  }
+  list(fine_, cell_ / kFine, nx_ * kFine);
 }
 
 RouteIndex::Nearest RouteIndex::nearest(const Eigen::Vector2d& q, double max_dist, double prefer_first) const {
