@@ -16,6 +16,7 @@ so the test log keeps them.
 import argparse
 import json
 import operator
+import os
 import re
 import subprocess
 import sys
@@ -136,6 +137,9 @@ def main():
         "missing_poses": missing_poses(read_tum(gt), read_tum(f"{a.out}/trajectory.tum")),
     }
     if a.baseline:
+        if not os.path.isfile(f"{a.baseline}/trajectory.tum"):
+            sys.exit(f"FAIL: baseline {a.baseline}/trajectory.tum is absent (its run comes first, in this case or a "
+                     "CTest fixture)")
         base = json.loads(subprocess.run([f"{a.bin}/fusion_eval", a.gt or f"{a.baseline}/ground_truth.tum",
                                           f"{a.baseline}/trajectory.tum", "--json"] + (["--kitti"] if a.kitti else []),
                                          check=True, capture_output=True, text=True).stdout)

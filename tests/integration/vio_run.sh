@@ -20,10 +20,17 @@ score=(/usr/bin/python3 "$src/tests/integration/run_and_score.py" --bin "$bin" -
 need() { [[ -e "$1" ]] || { echo "SKIP: $1 is absent (set LVIO_DATA_DIR or put the excerpts in ../shared/data)"; exit 77; }; }
 mkdir -p "$work"
 
-# sim NAME ARGS...: a fusion_sim sequence, kept between runs while its arguments are the same.
+# sim NAME ARGS...: a fusion_sim sequence. A case holds one at a time: the one before is removed when it asks for
+# another, and the last when it ends, since a 300-frame sequence with lidar is 0.7 GB and the suite's make 14 GB
+# together. LVIO_KEEP_SIM=1 keeps them all, and reuses each in later runs while its arguments are the same.
+sim_held=""
+release_sim() { [[ "${LVIO_KEEP_SIM:-0}" == 1 || -z "$sim_held" ]] || rm -rf "$sim_held"; sim_held=""; }
+trap release_sim EXIT
 sim() {
   local name="$1"; shift
   local out="$work/$name" args="$*"
+  [[ "$sim_held" == "$out" ]] || release_sim
+  sim_held="$out"
   if [[ ! -f "$out/.args" || "$(cat "$out/.args")" != "$args" ]]; then
     rm -rf "$out"
     "$bin/fusion_sim" --out "$out" --data-dir "$data" --quiet "$@"
@@ -36,7 +43,7 @@ sim() {
 case "$case" in
   sim_k00)
     need "$data/kitti_odometry/poses/00.txt"
-    sim k00 --frames 1000
+    sim k00_camera --frames 1000 --without lidar
     "${score[@]}" --config "$src/configs/sim_stereo.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
       --out "$work/k00_stereo" --kitti --check 'kitti_t_pct<=1.5'
     "${score[@]}" --config "$src/configs/sim_stereo_imu.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
@@ -48,7 +55,7 @@ case "$case" in
     # 26 s, bridged by the IMU's prediction: its 10 frames are the IMU's, flagged, and KLT tracks through the gap.
     # Twice, to check that deterministic mode repeats itself bit for bit.
     need "$data/kitti_odometry/poses/00.txt"
-    sim faults --frames 340 --drop imu:10:12 --drop camera:26:27
+    sim faults --frames 340 --without lidar --drop imu:10:12 --drop camera:26:27
     for run in a b; do
       "${score[@]}" --config "$src/configs/sim_stereo_imu.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
         --out "$work/faults_$run" --check 'ate_rmse_m<=1.0' \
@@ -64,7 +71,7 @@ case "$case" in
     # IMU; tracking restarts at the IMU's pose when the images return. The clean run of these frames has an ATE of
     # 0.21 m, this one 0.35 m (docs/benchmarks.md); the bound guards that, the issue's 1.5x is not met.
     need "$data/kitti_odometry/poses/00.txt"
-    sim camera_drop --frames 300 --drop camera:15:18
+    sim camera_drop --frames 300 --without lidar --drop camera:15:18
     "${score[@]}" --config "$src/configs/sim_stereo_imu.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
       --out "$work/camera_drop_run" --check 'ate_rmse_m<=0.45' --check 'frames==300' --check 'predicted_frames==30' \
       --check 'counter:stereo.gap_restarts==1' --check 'counter:stereo.tracking_losses==0' \
@@ -76,7 +83,7 @@ case "$case" in
     # against 0.21 m clean, docs/benchmarks.md). That must not be silent: the stereo plugin reports a texture_poor
     # episode with its span (summary.json modules.stereo.episodes). 140 frames reach it (7.3-10.7 s).
     need "$data/kitti_odometry/poses/00.txt"
-    sim texture_poor --frames 140 --texture-poor 10:18
+    sim texture_poor --frames 140 --without lidar --texture-poor 10:18
     "${score[@]}" --config "$src/configs/sim_stereo_imu.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
       --out "$work/texture_poor_run" --check 'frames==140' --check 'episodes:stereo.texture_poor>=1'
     ;;
@@ -203,9 +210,9 @@ case "$case" in
         --out "$work/fm_${name}_$cfg" --baseline "$work/fm_clean_$cfg" \
         --check "ate_ratio<=$bound" --check 'missing_poses==0' --check 'frames==300' "$@"
     }
-    declare -A sim_args=([clean]="" [camera1]="--drop camera:10:11" [camera3]="--drop camera:10:13"
+    declare -A sim_args=([clean]="" [camera1]="--without lidar --drop camera:10:11" [camera3]="--drop camera:10:13"
                          [imu2]="--drop imu:10:12" [lidar3]="--drop lidar:10:13" [corridor]="--lidar-degenerate 10:20"
-                         [texture5]="--texture-poor 10:15")
+                         [texture5]="--without lidar --texture-poor 10:15")
     sim fm_clean --frames 300
     for cfg in sim_stereo_imu sim_stereo_lidar_imu sim_lidar_imu; do
       "${score[@]}" --config "$src/configs/$cfg.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
@@ -229,14 +236,14 @@ case "$case" in
     # (docs/benchmarks.md, ninth session).
     sim fm_gps_clean --frames 1000 --without lidar --supersample 1
     "${score[@]}" --config "$src/configs/sim_gps.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
-      --out "$work/fm_gps_clean" --check 'missing_poses==0' --check 'frames==1000' --check 'warnings:gps.fixes_rejected==0'
+      --out "$work/fm_gps_clean_sim_gps" --check 'missing_poses==0' --check 'frames==1000' --check 'warnings:gps.fixes_rejected==0'
     sim fm_gps_blackout --frames 1000 --without lidar --supersample 1 --drop gps:20:80
     "${score[@]}" --config "$src/configs/sim_gps.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
-      --out "$work/fm_gps_blackout" --baseline "$work/fm_gps_clean" --check 'ate_ratio<=400' --check 'missing_poses==0' \
+      --out "$work/fm_gps_blackout_sim_gps" --baseline "$work/fm_gps_clean_sim_gps" --check 'ate_ratio<=400' --check 'missing_poses==0' \
       --check 'frames==1000' --check 'warnings:stream.gps.silent==1'
     sim fm_gps_multipath --frames 1000 --without lidar --supersample 1 --gps-outliers 0.2
     "${score[@]}" --config "$src/configs/sim_gps.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
-      --out "$work/fm_gps_multipath" --baseline "$work/fm_gps_clean" --check 'ate_ratio<=2.5' --check 'missing_poses==0' \
+      --out "$work/fm_gps_multipath_sim_gps" --baseline "$work/fm_gps_clean_sim_gps" --check 'ate_ratio<=2.5' --check 'missing_poses==0' \
       --check 'frames==1000' --check 'warnings:gps.fixes_rejected>=1'
     ;;
   *)
