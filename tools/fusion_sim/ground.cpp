@@ -3,6 +3,7 @@
 // a world-anchored asphalt grain, and a shared grass texture beyond.
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <unordered_map>
 
 #include "rng.hpp"
@@ -48,16 +49,76 @@ float street_texel(double d, double a, double x, double y, const StreetProfile& 
   return 95.0f + 35.0f * grass.at(static_cast<float>(x / 1.5), static_cast<float>(y / 1.5));
 }
 
+// What a street tile's raster depends on besides its corner: made once, shared by every tile's LazyTexture.
+struct StreetPainter {
+  const RouteIndex& route;
+  StreetProfile street;
+  PeriodicNoise patches, grass;
+  std::uint64_t slab_seed;
+  double street_half;
+
+  // The 128 x 128 raster of the tile whose corner is (x0, y0): street coordinates on a coarse lattice, then texel
+  // by texel.
+  Texture paint(double x0, double y0) const {
+    const int nf = kTileTexels / kFieldStep + 1;
+    std::vector<double> fd(nf * nf), fa(nf * nf);
+    std::vector<char> ok(nf * nf);
+    for (int j = 0; j < nf; ++j)
+      for (int i = 0; i < nf; ++i) {
+        const Eigen::Vector2d q(x0 + i * kFieldStep * kTile / kTileTexels, y0 + j * kFieldStep * kTile / kTileTexels);
+        const RouteIndex::Nearest n = route.nearest(q, street_half + 6.0, 1.0);
+        ok[j * nf + i] = n.valid;
+        fd[j * nf + i] = n.valid ? n.lateral : 1e3;
+        fa[j * nf + i] = n.valid ? n.along : 0.0;
+      }
+    std::vector<std::uint8_t> tex(kTileTexels * kTileTexels);
+    for (int v = 0; v < kTileTexels; ++v)
+      for (int u = 0; u < kTileTexels; ++u) {
+        const double gu = (u + 0.5) / kFieldStep, gv = (v + 0.5) / kFieldStep;
+        const int i = std::min(nf - 2, static_cast<int>(gu)), j = std::min(nf - 2, static_cast<int>(gv));
+        const double au = gu - i, av = gv - j;
+        const int k00 = j * nf + i, k10 = k00 + 1, k01 = k00 + nf, k11 = k01 + 1;
+        const double x = x0 + (u + 0.5) * kTile / kTileTexels, y = y0 + (v + 0.5) * kTile / kTileTexels;
+        float val;
+        if (ok[k00] && ok[k10] && ok[k01] && ok[k11]) {
+          // Interpolate only when the four lattice points agree on the pass (no along-track jump).
+          const double amax = std::max({fa[k00], fa[k10], fa[k01], fa[k11]});
+          const double amin = std::min({fa[k00], fa[k10], fa[k01], fa[k11]});
+          int kn = k00;
+          if (au >= 0.5 && av < 0.5) kn = k10;
+          if (au < 0.5 && av >= 0.5) kn = k01;
+          if (au >= 0.5 && av >= 0.5) kn = k11;
+          double d, a;
+          if (amax - amin < 2.0) {
+            d = (1 - av) * ((1 - au) * fd[k00] + au * fd[k10]) + av * ((1 - au) * fd[k01] + au * fd[k11]);
+            a = (1 - av) * ((1 - au) * fa[k00] + au * fa[k10]) + av * ((1 - au) * fa[k01] + au * fa[k11]);
+          } else {
+            d = fd[kn];
+            a = fa[kn];
+          }
+          val = street_texel(d, a, x, y, street, patches, grass, slab_seed);
+        } else {
+          val = 95.0f + 35.0f * grass.at(static_cast<float>(x / 1.5), static_cast<float>(y / 1.5));
+        }
+        tex[v * kTileTexels + u] = static_cast<std::uint8_t>(std::clamp(val, 0.0f, 255.0f) + 0.5f);
+      }
+    return Texture(kTileTexels, kTileTexels, std::move(tex), false);
+  }
+};
+
 }  // namespace
 
 void add_ground(World& w, const TownOptions& opt) {
   const RouteIndex& route = w.route;
   if (route.points().empty()) return;
   Rng rng(stream_seed(opt.seed, Stream::Scene, 77));
-  const PeriodicNoise patches(64, splitmix64(rng.engine()()));
-  const PeriodicNoise grass_noise(128, splitmix64(rng.engine()()));
-  const std::uint64_t slab_seed = splitmix64(rng.engine()());
   const StreetProfile& sp = opt.street;
+  PeriodicNoise patches(64, splitmix64(rng.engine()()));
+  PeriodicNoise grass_noise(128, splitmix64(rng.engine()()));
+  const std::uint64_t slab_seed = splitmix64(rng.engine()());
+  const double street_half = std::max(-sp.road_right, sp.road_left) + sp.sidewalk + 0.5;
+  const auto painter = std::make_shared<const StreetPainter>(
+      StreetPainter{route, sp, std::move(patches), std::move(grass_noise), slab_seed, street_half});
 
   // Shared grass texture, world-mapped at 32 texels/m (16 m period).
   {
@@ -88,7 +149,6 @@ void add_ground(World& w, const TownOptions& opt) {
     corner_z.emplace(key, z);
     return z;
   };
-  const double street_half = std::max(-sp.road_right, sp.road_left) + sp.sidewalk + 0.5;
   const double half_diag = kTile * std::sqrt(0.5);
   for (int iy = iy0; iy < iy1; ++iy)
     for (int ix = ix0; ix < ix1; ++ix) {
@@ -109,51 +169,8 @@ void add_ground(World& w, const TownOptions& opt) {
         m.albedo = &w.lib.flat;
         m.detail = &w.lib.flat_detail;
       } else if (nc.distance < street_half + half_diag) {
-        // Street coordinates on a coarse lattice, then texel by texel.
-        const int nf = kTileTexels / kFieldStep + 1;
-        std::vector<double> fd(nf * nf), fa(nf * nf);
-        std::vector<char> ok(nf * nf);
-        for (int j = 0; j < nf; ++j)
-          for (int i = 0; i < nf; ++i) {
-            const Eigen::Vector2d q(x0 + i * kFieldStep * kTile / kTileTexels, y0 + j * kFieldStep * kTile / kTileTexels);
-            const RouteIndex::Nearest n = route.nearest(q, street_half + 6.0, 1.0);
-            ok[j * nf + i] = n.valid;
-            fd[j * nf + i] = n.valid ? n.lateral : 1e3;
-            fa[j * nf + i] = n.valid ? n.along : 0.0;
-          }
-        std::vector<std::uint8_t> tex(kTileTexels * kTileTexels);
-        for (int v = 0; v < kTileTexels; ++v)
-          for (int u = 0; u < kTileTexels; ++u) {
-            const double gu = (u + 0.5) / kFieldStep, gv = (v + 0.5) / kFieldStep;
-            const int i = std::min(nf - 2, static_cast<int>(gu)), j = std::min(nf - 2, static_cast<int>(gv));
-            const double au = gu - i, av = gv - j;
-            const int k00 = j * nf + i, k10 = k00 + 1, k01 = k00 + nf, k11 = k01 + 1;
-            const double x = x0 + (u + 0.5) * kTile / kTileTexels, y = y0 + (v + 0.5) * kTile / kTileTexels;
-            float val;
-            if (ok[k00] && ok[k10] && ok[k01] && ok[k11]) {
-              // Interpolate only when the four lattice points agree on the pass (no along-track jump).
-              const double amax = std::max({fa[k00], fa[k10], fa[k01], fa[k11]});
-              const double amin = std::min({fa[k00], fa[k10], fa[k01], fa[k11]});
-              int kn = k00;
-              if (au >= 0.5 && av < 0.5) kn = k10;
-              if (au < 0.5 && av >= 0.5) kn = k01;
-              if (au >= 0.5 && av >= 0.5) kn = k11;
-              double d, a;
-              if (amax - amin < 2.0) {
-                d = (1 - av) * ((1 - au) * fd[k00] + au * fd[k10]) + av * ((1 - au) * fd[k01] + au * fd[k11]);
-                a = (1 - av) * ((1 - au) * fa[k00] + au * fa[k10]) + av * ((1 - au) * fa[k01] + au * fa[k11]);
-              } else {
-                d = fd[kn];
-                a = fa[kn];
-              }
-              val = street_texel(d, a, x, y, sp, patches, grass_noise, slab_seed);
-            } else {
-              val = 95.0f + 35.0f * grass_noise.at(static_cast<float>(x / 1.5), static_cast<float>(y / 1.5));
-            }
-            tex[v * kTileTexels + u] = static_cast<std::uint8_t>(std::clamp(val, 0.0f, 255.0f) + 0.5f);
-          }
-        w.tile_textures.emplace_back(kTileTexels, kTileTexels, std::move(tex), false);
-        m.albedo = &w.tile_textures.back();
+        w.lazy_tile_textures.emplace_back([painter, x0, y0] { return painter->paint(x0, y0); });
+        m.lazy_albedo = &w.lazy_tile_textures.back();
         m.detail = &w.lib.asphalt_detail;
         tex_origin = Eigen::Vector3d(x0, y0, 0);
         ++w.stats.textured_ground_tiles;

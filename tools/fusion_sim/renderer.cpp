@@ -130,7 +130,8 @@ void Renderer::render(const Eigen::Isometry3d& camera_pose, const PinholeCamera&
 void Renderer::draw_face(const Face& f, const Eigen::Isometry3d& cam_from_world, const Eigen::Vector3d& centre) {
   if (f.normal.dot(centre) - f.offset <= 0) return;  // back face
   const Material& m = f.material;
-  if (m.albedo == nullptr) return;
+  const Texture* albedo = m.albedo_texture();
+  if (albedo == nullptr) return;
   Vertex poly[16];
   int n = 0;
   for (const auto& p : f.vertices) {
@@ -229,7 +230,7 @@ void Renderer::raster(const Vertex& a, const Vertex& b, const Vertex& c, const M
   };
   const Edge E[3] = {make_edge(p1, p2), make_edge(p2, p0), make_edge(p0, p1)};
   const P* V[3] = {&p0, &p1, &p2};
-  const Texture& alb = *m.albedo;
+  const Texture& alb = *m.albedo_texture();
   const Texture* det = m.detail;
   const float shade = m.shade;
   const float inv_haze = 1.0f / kHazeDistance;

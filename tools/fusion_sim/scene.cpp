@@ -277,7 +277,8 @@ bool Scene::raycast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t
 float Scene::reflectance(const RayHit& hit) {
   const Material& m = hit.face->material;
   const Eigen::Vector2f uv = hit.face->uv(hit.point);
-  float a = m.albedo ? m.albedo->sample(uv.x(), uv.y(), 0.0f) : 128.0f;
+  const Texture* albedo = m.albedo_texture();
+  float a = albedo ? albedo->sample(uv.x(), uv.y(), 0.0f) : 128.0f;
   if (m.detail) {
     const Eigen::Vector2f dv = hit.face->detail_uv(hit.point);
     a *= m.detail->sample(dv.x(), dv.y(), 0.0f) / 128.0f;

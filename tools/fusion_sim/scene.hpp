@@ -14,10 +14,13 @@ namespace lvio::sim {
 
 struct Material {
   const Texture* albedo = nullptr;  // grey level 0-255
+  const LazyTexture* lazy_albedo = nullptr;  // instead, made when first seen
   const Texture* detail = nullptr;  // multiplier value/128 (nullptr: none)
   float shade = 1.0f;               // Lambertian sun + sky factor of the face
   // Lidar reflectance: a + b * (albedo * detail / 255)^2, times the incidence term.
   float refl_a = 0.1f, refl_b = 0.5f;
+
+  const Texture* albedo_texture() const { return lazy_albedo ? &lazy_albedo->get() : albedo; }
 };
 
 // A convex planar polygon with a linear texture mapping: u = (p - tex_origin) . tex_u, v likewise, in texels.

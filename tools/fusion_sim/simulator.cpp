@@ -151,73 +151,78 @@ SimResult run_simulation(const SimOptions& o, std::ostream& log) {
   write_calibration(layout, rig);
   res.drive_dir = layout.drive_dir();
 
-  // OXTS: 100 Hz from the first frame to the end of the last sweep.
-  const int n_imu = static_cast<int>(std::floor((t_last + 0.05 - t0) * o.imu.rate + 1e-9)) + 1;
-  const std::vector<ImuRecord> imu = simulate_imu(traj, t0, n_imu, o.imu, stream_seed(o.seed, Stream::Imu));
+  // The streams sampled in time (OXTS at 100 Hz, GPS, ground truth), written on a thread of their own beside the
+  // frames: an hour's drive has 360 000 OXTS packets, a file each, and writing them first held up the first frame.
+  std::exception_ptr streams_failure;
   const GeoFrame geo(o.origin, o.heading_deg * M_PI / 180.0, traj.at(t0).pose.translation());
-  {
-    const std::vector<Span> drops = o.drops_of("imu");
-    std::vector<Timestamp> stamps;
-    std::ofstream truth(o.out + "/imu_truth.csv");
-    truth << "# t [s from the first frame], acc_bias_x,y,z [m/s^2], gyr_bias_x,y,z [rad/s], acc_true_x,y,z, "
-             "gyr_true_x,y,z (IMU frame, before bias and noise)\n";
-    char buf[512];
-    for (const ImuRecord& r : imu) {
-      std::snprintf(buf, sizeof buf, "%.2f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g\n",
-                    r.t - t0, r.acc_bias.x(), r.acc_bias.y(), r.acc_bias.z(), r.gyr_bias.x(), r.gyr_bias.y(),
-                    r.gyr_bias.z(), r.acc_true.x(), r.acc_true.y(), r.acc_true.z(), r.gyr_true.x(), r.gyr_true.y(),
-                    r.gyr_true.z());
-      truth << buf;
-      if (in_spans(drops, r.t - t0 + 1e-9)) continue;
-      write_text(layout.stream_dir("oxts/data") + "/" + DriveLayout::data_file(static_cast<int>(stamps.size()), "txt"),
-                 format_oxts(make_oxts(r, geo)) + "\n");
-      stamps.push_back(stamp(r.t));
+  auto write_streams = [&]() {
+    // OXTS: 100 Hz from the first frame to the end of the last sweep.
+    const int n_imu = static_cast<int>(std::floor((t_last + 0.05 - t0) * o.imu.rate + 1e-9)) + 1;
+    const std::vector<ImuRecord> imu = simulate_imu(traj, t0, n_imu, o.imu, stream_seed(o.seed, Stream::Imu));
+    {
+      const std::vector<Span> drops = o.drops_of("imu");
+      std::vector<Timestamp> stamps;
+      std::ofstream truth(o.out + "/imu_truth.csv");
+      truth << "# t [s from the first frame], acc_bias_x,y,z [m/s^2], gyr_bias_x,y,z [rad/s], acc_true_x,y,z, "
+               "gyr_true_x,y,z (IMU frame, before bias and noise)\n";
+      char buf[512];
+      for (const ImuRecord& r : imu) {
+        std::snprintf(buf, sizeof buf, "%.2f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g\n",
+                      r.t - t0, r.acc_bias.x(), r.acc_bias.y(), r.acc_bias.z(), r.gyr_bias.x(), r.gyr_bias.y(),
+                      r.gyr_bias.z(), r.acc_true.x(), r.acc_true.y(), r.acc_true.z(), r.gyr_true.x(), r.gyr_true.y(),
+                      r.gyr_true.z());
+        truth << buf;
+        if (in_spans(drops, r.t - t0 + 1e-9)) continue;
+        write_text(layout.stream_dir("oxts/data") + "/" + DriveLayout::data_file(static_cast<int>(stamps.size()), "txt"),
+                   format_oxts(make_oxts(r, geo)) + "\n");
+        stamps.push_back(stamp(r.t));
+      }
+      write_timestamps(layout.stream_dir("oxts") + "/timestamps.txt", stamps);
+      write_text(layout.stream_dir("oxts") + "/dataformat.txt", oxts_dataformat());
+      res.oxts_packets = static_cast<int>(stamps.size());
     }
-    write_timestamps(layout.stream_dir("oxts") + "/timestamps.txt", stamps);
-    write_text(layout.stream_dir("oxts") + "/dataformat.txt", oxts_dataformat());
-    res.oxts_packets = static_cast<int>(stamps.size());
-  }
 
-  // GPS.
-  {
-    const std::vector<GpsFix> fixes = simulate_gps(traj, geo, t0, t_last + 0.05, o.gps, o.drops_of("gps"),
-                                                   stream_seed(o.seed, Stream::Gps));
-    std::vector<Timestamp> stamps;
-    nlohmann::json outliers = nlohmann::json::array();
-    for (const GpsFix& f : fixes) {
-      char buf[256];
-      std::snprintf(buf, sizeof buf, "%.14g %.14g %.14g %.6g %.6g %.6g %d %d\n", f.position.lat, f.position.lon,
-                    f.position.alt, f.std_h, f.std_h, f.std_v, f.status, f.satellites);
-      if (f.outlier) outliers.push_back(static_cast<int>(stamps.size()));
-      write_text(layout.stream_dir("gps/data") + "/" + DriveLayout::data_file(static_cast<int>(stamps.size()), "txt"), buf);
-      stamps.push_back(stamp(f.t));
+    // GPS.
+    {
+      const std::vector<GpsFix> fixes = simulate_gps(traj, geo, t0, t_last + 0.05, o.gps, o.drops_of("gps"),
+                                                     stream_seed(o.seed, Stream::Gps));
+      std::vector<Timestamp> stamps;
+      nlohmann::json outliers = nlohmann::json::array();
+      for (const GpsFix& f : fixes) {
+        char buf[256];
+        std::snprintf(buf, sizeof buf, "%.14g %.14g %.14g %.6g %.6g %.6g %d %d\n", f.position.lat, f.position.lon,
+                      f.position.alt, f.std_h, f.std_h, f.std_v, f.status, f.satellites);
+        if (f.outlier) outliers.push_back(static_cast<int>(stamps.size()));
+        write_text(layout.stream_dir("gps/data") + "/" + DriveLayout::data_file(static_cast<int>(stamps.size()), "txt"), buf);
+        stamps.push_back(stamp(f.t));
+      }
+      write_timestamps(layout.stream_dir("gps") + "/timestamps.txt", stamps);
+      write_text(layout.stream_dir("gps") + "/dataformat.txt",
+                 "lat:      latitude of the GNSS antenna (deg, WGS84 through the KITTI devkit's Mercator convention)\n"
+                 "lon:      longitude of the GNSS antenna (deg)\n"
+                 "alt:      altitude of the GNSS antenna (m)\n"
+                 "std_east: reported 1-sigma error towards east (m)\n"
+                 "std_north: reported 1-sigma error towards north (m)\n"
+                 "std_up:   reported 1-sigma error upwards (m)\n"
+                 "status:   fix quality as NMEA GGA: 0 no fix, 1 single point, 2 DGPS, 4 RTK fixed, 5 RTK float\n"
+                 "numsats:  number of satellites used\n");
+      res.gps_fixes = static_cast<int>(stamps.size());
+      res.gps_outliers = static_cast<int>(outliers.size());
+      std::ofstream(o.out + "/gps_outliers.json") << nlohmann::json{{"outlier_fix_indices", outliers}}.dump() << "\n";
     }
-    write_timestamps(layout.stream_dir("gps") + "/timestamps.txt", stamps);
-    write_text(layout.stream_dir("gps") + "/dataformat.txt",
-               "lat:      latitude of the GNSS antenna (deg, WGS84 through the KITTI devkit's Mercator convention)\n"
-               "lon:      longitude of the GNSS antenna (deg)\n"
-               "alt:      altitude of the GNSS antenna (m)\n"
-               "std_east: reported 1-sigma error towards east (m)\n"
-               "std_north: reported 1-sigma error towards north (m)\n"
-               "std_up:   reported 1-sigma error upwards (m)\n"
-               "status:   fix quality as NMEA GGA: 0 no fix, 1 single point, 2 DGPS, 4 RTK fixed, 5 RTK float\n"
-               "numsats:  number of satellites used\n");
-    res.gps_fixes = static_cast<int>(stamps.size());
-    res.gps_outliers = static_cast<int>(outliers.size());
-    std::ofstream(o.out + "/gps_outliers.json") << nlohmann::json{{"outlier_fix_indices", outliers}}.dump() << "\n";
-  }
 
-  // Ground truth at every frame time, the body (IMU) frame relative to the first frame (= the first OXTS packet).
-  {
-    const Eigen::Isometry3d first_inv = traj.at(t0).pose.inverse();
-    std::vector<StampedPose> gt;
-    for (int i = 0; i < o.frames; ++i) {
-      const double t = t0 + i * frame_dt;
-      gt.push_back({stamp(t), first_inv * traj.at(t).pose});
+    // Ground truth at every frame time, the body (IMU) frame relative to the first frame (= the first OXTS packet).
+    {
+      const Eigen::Isometry3d first_inv = traj.at(t0).pose.inverse();
+      std::vector<StampedPose> gt;
+      for (int i = 0; i < o.frames; ++i) {
+        const double t = t0 + i * frame_dt;
+        gt.push_back({stamp(t), first_inv * traj.at(t).pose});
+      }
+      write_tum(o.out + "/ground_truth.tum", gt);
     }
-    write_tum(o.out + "/ground_truth.tum", gt);
-  }
 
+  };
   // Frames: stereo and lidar, in parallel.
   const std::vector<Span> cam_drops = o.drops_of("camera"), lidar_drops = o.drops_of("lidar");
   std::vector<int> cam_index(o.frames, -1), lidar_index(o.frames, -1);
@@ -281,10 +286,20 @@ SimResult run_simulation(const SimOptions& o, std::ostream& log) {
     }
   };
   const int n_threads = o.threads > 0 ? o.threads : std::max(1u, std::thread::hardware_concurrency());
+  std::thread streams([&]() {
+    try {
+      write_streams();
+    } catch (...) {
+      streams_failure = std::current_exception();
+      next = o.frames;
+    }
+  });
   std::vector<std::thread> threads;
   for (int k = 0; k < n_threads; ++k) threads.emplace_back(worker);
   for (auto& th : threads) th.join();
+  streams.join();
   if (failure) std::rethrow_exception(failure);
+  if (streams_failure) std::rethrow_exception(streams_failure);
   res.seconds_frames = now() - t_frames;
 
   if (o.with_camera) {

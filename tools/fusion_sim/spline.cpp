@@ -51,6 +51,7 @@ SmoothingSpline SmoothingSpline::fit(const std::vector<double>& t, const std::ve
   const double pen = lambda / std::pow(h, 5);
 
   std::vector<Eigen::Triplet<double>> trip;
+  trip.reserve(16 * t.size() + 16 * static_cast<std::size_t>(n) + static_cast<std::size_t>(n));
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n);
   for (std::size_t k = 0; k < t.size(); ++k) {
     const double u = (t[k] - t0) / h;

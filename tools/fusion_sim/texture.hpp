@@ -3,8 +3,11 @@
 // across distance). Coordinates are in texels of level 0; `wrap` repeats (sizes are powers of two), otherwise
 // coordinates clamp to the edge.
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <functional>
+#include <mutex>
 #include <vector>
 
 namespace lvio::sim {
@@ -65,6 +68,32 @@ class Texture {
   int w_ = 0, h_ = 0;
   bool wrap_ = false;
   std::vector<std::vector<std::uint8_t>> mips_;
+};
+
+// A texture made on first use, once, by whichever thread asks first. A long drive's ground has tens of thousands of
+// street tiles, each with its own raster, and a frame sees a few hundred: making them all before the first frame
+// took most of the start of an hour's drive. `make` must depend on nothing that changes, so that the texels are the
+// same whenever it runs.
+class LazyTexture {
+ public:
+  explicit LazyTexture(std::function<Texture()> make) : make_(std::move(make)) {}
+  LazyTexture(const LazyTexture&) = delete;
+  LazyTexture& operator=(const LazyTexture&) = delete;
+  const Texture& get() const {
+    std::call_once(once_, [this] {
+      texture_ = make_();
+      make_ = nullptr;
+      made_ = true;
+    });
+    return texture_;
+  }
+  bool made() const { return made_; }
+
+ private:
+  mutable std::once_flag once_;
+  mutable std::atomic<bool> made_{false};
+  mutable std::function<Texture()> make_;
+  mutable Texture texture_;
 };
 
 }  // namespace lvio::sim

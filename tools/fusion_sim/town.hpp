@@ -86,6 +86,7 @@ struct TownStats {
 struct World {
   TextureLibrary lib;
   std::deque<Texture> tile_textures;
+  std::deque<LazyTexture> lazy_tile_textures;  // the ground's street tiles
   RouteIndex route;
   Scene scene;
   TownStats stats;
