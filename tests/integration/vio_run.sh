@@ -76,6 +76,11 @@ case "$case" in
       --out "$work/camera_drop_run" --check 'ate_rmse_m<=0.45' --check 'frames==300' --check 'predicted_frames==30' \
       --check 'counter:stereo.gap_restarts==1' --check 'counter:stereo.tracking_losses==0' \
       --check 'episodes:stereo.texture_poor==0'
+    # The same at a tight solver tolerance, where the accelerometer bias once walked to 1.5 m/s² (true 0.03) before
+    # the outage and its IMU bridge drifted metres: 1.57 m then, 0.52 m with the initializer's bias priors kept.
+    "${score[@]}" --config "$src/configs/sim_stereo_imu.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
+      --out "$work/camera_drop_tight" --set graph.function_tolerance=1e-7 --check 'ate_rmse_m<=0.8' \
+      --check 'frames==300' --check 'predicted_frames==30'
     ;;
   sim_texture_poor)
     # Flat grey facades, ground and vegetation along 10-18 s (issue 11): tracking thins out to a third of its usual

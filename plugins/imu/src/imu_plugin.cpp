@@ -7,6 +7,7 @@
 #include <deque>
 #include <optional>
 
+#include "bias_prior_factor.hpp"
 #include "imu_preintegration_factor.hpp"
 #include "imu_samples.hpp"
 #include "initializer.hpp"
@@ -315,6 +316,15 @@ class ImuPlugin final : public Plugin {
       Link link{window_[k].i, window_[k].j, std::make_shared<Preintegration>(r.preintegrations[k])};
       remember(link, add_factor(link, tx));
     }
+    // The initializer's bias priors stay in the graph, on its first keyframe. Without them nothing holds the
+    // accelerometer bias apart from the gravity direction it is confounded with: tight solves walked it from the
+    // initializer's 0.05 to 1-1.5 m/s² on the simulator (true 0.03), which the IMU's bridge of a camera outage then
+    // integrated into metres. The random walk carries the priors along the window.
+    const KeyframeId first = window_.front().i;
+    tx.add_factor("imu", std::make_shared<BiasPriorFactor>(Eigen::Vector3d::Zero(), init_.accel_bias_sigma),
+                  {VariableRef::keyframe(first, StateBlock::AccelBias)});
+    tx.add_factor("imu", std::make_shared<BiasPriorFactor>(Eigen::Vector3d::Zero(), init_.gyro_bias_sigma),
+                  {VariableRef::keyframe(first, StateBlock::GyroBias)});
     initialized_ = true;
     handed_over_ = true;
     ctx_->diagnostics().count("initialized");
