@@ -69,7 +69,8 @@ case "$case" in
   sim_camera_drop)
     # A 3 s camera drop at 15 s, stereo + IMU (issue 11): every frame is written, the 30 in the gap predicted by the
     # IMU; tracking restarts at the IMU's pose when the images return. The clean run of these frames has an ATE of
-    # 0.21 m, this one 0.35 m (docs/benchmarks.md); the bound guards that, the issue's 1.5x is not met.
+    # 0.35 m, this one 0.39 m (1.12x; docs/benchmarks.md, tenth session); the bound guards that. At 1e-7 below the
+    # drop is 2.05x its clean run, so the issue's 1.5x is not met at every tolerance.
     need "$data/kitti_odometry/poses/00.txt"
     sim camera_drop --frames 300 --without lidar --drop camera:15:18
     "${score[@]}" --config "$src/configs/sim_stereo_imu.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
