@@ -20,6 +20,11 @@ std::uint64_t hash2(std::int64_t a, std::int64_t b, std::uint64_t seed) {
   return splitmix64(seed ^ splitmix64(static_cast<std::uint64_t>(a) * 0x9E3779B1u + static_cast<std::uint64_t>(b)));
 }
 
+// Grey level of grass at world x, y: beyond the street, and where a tile's street coordinates are unknown.
+float grass_texel(double x, double y, const PeriodicNoise& grass) {
+  return 95.0f + 35.0f * grass.at(static_cast<float>(x / 1.5), static_cast<float>(y / 1.5));
+}
+
 // Grey level of the street surface at lateral offset d and arc length a (world x, y for noise).
 float street_texel(double d, double a, double x, double y, const StreetProfile& sp, const PeriodicNoise& patches,
                    const PeriodicNoise& grass, std::uint64_t seed) {
@@ -46,7 +51,7 @@ float street_texel(double d, double a, double x, double y, const StreetProfile& 
     const std::uint64_t h = hash2(static_cast<std::int64_t>(std::floor(fa)), static_cast<std::int64_t>(std::floor(fd)), seed);
     return 150.0f + 24.0f * (static_cast<float>(h >> 40) / static_cast<float>(1 << 24) - 0.5f);  // slab tone
   }
-  return 95.0f + 35.0f * grass.at(static_cast<float>(x / 1.5), static_cast<float>(y / 1.5));
+  return grass_texel(x, y, grass);
 }
 
 // What a street tile's raster depends on besides its corner: made once, shared by every tile's LazyTexture.
@@ -98,7 +103,7 @@ struct StreetPainter {
           }
           val = street_texel(d, a, x, y, street, patches, grass, slab_seed);
         } else {
-          val = 95.0f + 35.0f * grass.at(static_cast<float>(x / 1.5), static_cast<float>(y / 1.5));
+          val = grass_texel(x, y, grass);
         }
         tex[v * kTileTexels + u] = static_cast<std::uint8_t>(std::clamp(val, 0.0f, 255.0f) + 0.5f);
       }
