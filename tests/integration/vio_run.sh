@@ -43,11 +43,13 @@ sim() {
 case "$case" in
   sim_k00)
     need "$data/kitti_odometry/poses/00.txt"
+    # KITTI error 0.53 % (stereo) and 0.58 % (stereo + IMU); with every match's depth (bearing_only_disparity 0)
+    # 0.78 and 0.66 %. Issue 11 asks for 0.5 and 0.45 %.
     sim k00_camera --frames 1000 --without lidar
     "${score[@]}" --config "$src/configs/sim_stereo.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
-      --out "$work/k00_stereo" --kitti --check 'kitti_t_pct<=1.5'
+      --out "$work/k00_stereo" --kitti --check 'kitti_t_pct<=0.65'
     "${score[@]}" --config "$src/configs/sim_stereo_imu.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
-      --out "$work/k00_stereo_imu" --kitti --check 'kitti_t_pct<=1.0' --check 'kitti_r_deg_per_m<=0.005' \
+      --out "$work/k00_stereo_imu" --kitti --check 'kitti_t_pct<=0.7' --check 'kitti_r_deg_per_m<=0.005' \
       --check 'counter:imu.initialized>=1'
     ;;
   sim_faults)
@@ -69,8 +71,8 @@ case "$case" in
   sim_camera_drop)
     # A 3 s camera drop at 15 s, stereo + IMU (issue 11): every frame is written, the 30 in the gap predicted by the
     # IMU; tracking restarts at the IMU's pose when the images return. The clean run of these frames has an ATE of
-    # 0.35 m, this one 0.39 m (1.12x; docs/benchmarks.md, tenth session); the bound guards that. At 1e-7 below the
-    # drop is 2.05x its clean run, so the issue's 1.5x is not met at every tolerance.
+    # 0.26 m, this one 0.34 m (1.29x; docs/benchmarks.md, eleventh session); the bound guards that. At 1e-7 below
+    # the drop is 1.51x its clean run (0.43 against 0.28 m).
     need "$data/kitti_odometry/poses/00.txt"
     sim camera_drop --frames 300 --without lidar --drop camera:15:18
     "${score[@]}" --config "$src/configs/sim_stereo_imu.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
@@ -78,9 +80,9 @@ case "$case" in
       --check 'counter:stereo.gap_restarts==1' --check 'counter:stereo.tracking_losses==0' \
       --check 'episodes:stereo.texture_poor==0'
     # The same at a tight solver tolerance, where the accelerometer bias once walked to 1.5 m/s² (true 0.03) before
-    # the outage and its IMU bridge drifted metres: 1.57 m then, 0.52 m with the initializer's bias priors kept.
+    # the outage and its IMU bridge drifted metres: 1.57 m then, 0.43 m with the initializer's bias priors kept.
     "${score[@]}" --config "$src/configs/sim_stereo_imu.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
-      --out "$work/camera_drop_tight" --set graph.function_tolerance=1e-7 --check 'ate_rmse_m<=0.8' \
+      --out "$work/camera_drop_tight" --set graph.function_tolerance=1e-7 --check 'ate_rmse_m<=0.6' \
       --check 'frames==300' --check 'predicted_frames==30'
     ;;
   sim_texture_poor)
@@ -95,17 +97,20 @@ case "$case" in
     ;;
   kitti_raw_0013)
     # Real KITTI raw, 60 synced frames (about 68 m, OXTS RTK ground truth); the synced OXTS IMU runs at 10 Hz.
-    # Issue 4 asks for an end-point drift <= 1 %; the estimate is 1.7-2.7 % long on this drive (stereo depth is
-    # 1.5-3 % long against the Velodyne, matching is not biased against ZNCC: cause open), so the drift bound here
-    # guards today's figure (2.7-3.2 %) and the issue stays open on it.
+    # Issue 4 asks for an end-point drift <= 1 %; it is 2.8 % here, so the drift bound guards today's figure.
+    # Stereo matches are 0.2-0.3 px short of the Velodyne's disparity: far points, under 8 px, keep their bearing
+    # but give no depth (bearing_only_disparity). With every match's depth, as the baseline here: ATE 0.350 m,
+    # displacement ratio 1.019; bearing-only: 0.273 m, 1.013 (plugins/stereo/README.md).
     drive="$data/kitti_raw/2011_09_26/2011_09_26_drive_0013_sync"
     need "$drive/image_00"
+    "${score[@]}" --config "$src/configs/kitti_raw_stereo.yaml" --dataset "$drive" --out "$work/0013_stereo_all_depths" \
+      --set plugins.stereo.bearing_only_disparity=0 --check 'frames==60'
     "${score[@]}" --config "$src/configs/kitti_raw_stereo.yaml" --dataset "$drive" --out "$work/0013_stereo" \
-      --check 'ate_rmse_m<=0.5' --check 'endpoint_drift_pct<=3.5' --check 'frames==60'
-    # Stereo + IMU at the stereo's keyframe rate, the IMU initialized after 3 s: 0.32-0.35 m over solver
-    # tolerances, as stereo alone (at 0.5 s keyframes, to initialize the IMU sooner, both were 0.42-0.44 m).
+      --baseline "$work/0013_stereo_all_depths" --check 'ate_rmse_m<=0.32' --check 'ate_rmse_m<baseline_ate_rmse_m' \
+      --check 'displacement_ratio<=1.016' --check 'endpoint_drift_pct<=3.5' --check 'frames==60'
+    # Stereo + IMU at the stereo's keyframe rate, the IMU initialized after 3 s: 0.28 m (0.32 m with every depth).
     "${score[@]}" --config "$src/configs/kitti_raw_stereo_imu.yaml" --dataset "$drive" --out "$work/0013_stereo_imu" \
-      --check 'ate_rmse_m<=0.4' --check 'endpoint_drift_pct<=3.5' --check 'frames==60' \
+      --check 'ate_rmse_m<=0.33' --check 'endpoint_drift_pct<=3.5' --check 'frames==60' \
       --check 'counter:imu.initialized>=1'
     ;;
   kitti_odometry_0013)
@@ -134,7 +139,7 @@ case "$case" in
     "${score[@]}" --config "$src/configs/sim_stereo_lidar_imu.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
       --out "$work/k00_stereo_lidar_imu" --kitti --baseline "$work/k00_stereo_imu" \
       --check 'kitti_t_pct<=0.8' --check 'kitti_t_pct<baseline_kitti_t_pct' --check 'counter:imu.initialized>=1'
-    # Stereo + IMU with the lidar for landmark depths only (no lidar factors): 0.64 % -> 0.36 % (docs/benchmarks.md).
+    # Stereo + IMU with the lidar for landmark depths only (no lidar factors): 0.58 % -> 0.30 % (docs/benchmarks.md).
     "${score[@]}" --config "$src/configs/sim_stereo_imu.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
       --out "$work/k00_stereo_imu_lidar_depth" --kitti --baseline "$work/k00_stereo_imu" \
       --set plugins.stereo.lidar_depth=true --set plugins.stereo.channels.lidar=velodyne \
@@ -193,10 +198,13 @@ case "$case" in
       --out "$work/0013_stereo_lidar_imu" --baseline "$work/0013_stereo_imu" \
       --check 'ate_rmse_m<=0.25' --check 'ate_rmse_m<baseline_ate_rmse_m' --check 'counter:imu.initialized>=1' \
       --check 'frames==60' --check 'counter:stereo.lidar_depths>=500'
-    # Stereo with the lidar for landmark depths only: the scale bias of stereo alone (displacement ratio 1.017-1.019)
-    # goes (0.999-1.002), ATE 0.32-0.35 -> 0.18-0.23 m over solver tolerances. The stereo run is vio_kitti_raw_0013's.
+    # Stereo with the lidar for landmark depths only, against stereo with every match's depth (vio_kitti_raw_0013's
+    # run): the scale bias of stereo alone (displacement ratio 1.017-1.019) goes (0.999-1.002), ATE 0.32-0.35 ->
+    # 0.18-0.23 m over solver tolerances. Both give every match its depth: with far points bearing-only (the
+    # default) the lidar-depth run is 0.244 m, ratio 1.013, as a lidar return reaches only a fifth of the landmarks.
     "${score[@]}" --config "$src/configs/kitti_raw_stereo.yaml" --dataset "$drive" --out "$work/0013_stereo_lidar_depth" \
-      --baseline "$work/0013_stereo" --set plugins.stereo.lidar_depth=true --set plugins.stereo.channels.lidar=velodyne \
+      --baseline "$work/0013_stereo_all_depths" --set plugins.stereo.bearing_only_disparity=0 \
+      --set plugins.stereo.lidar_depth=true --set plugins.stereo.channels.lidar=velodyne \
       --set plugins.stereo.exposure=lidar_trigger --check 'ate_rmse_m<=0.25' --check 'ate_rmse_m<baseline_ate_rmse_m' \
       --check 'displacement_ratio>=0.988' --check 'displacement_ratio<=1.012' --check 'frames==60'
     rm -rf "$work/odometry_0013_lidar"

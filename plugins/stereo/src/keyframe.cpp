@@ -82,8 +82,9 @@ void StereoOdometry::observe(Landmark& l, KeyframeId kf, const cv::Point2f& pixe
                              const std::optional<StereoMatch>& stereo, Transaction& tx) {
   if (l.variable == 0) {
     l.variable = tx.add_variable("stereo.inverse_depth", {l.inverse_depth});
-    l.observations.push_back(
-        {l.host, tx.add_factor("visual", l.host_factor, {VariableRef::variable(l.variable)}), true});
+    if (l.host_factor)
+      l.observations.push_back(
+          {l.host, tx.add_factor("visual", l.host_factor, {VariableRef::variable(l.variable)}), true});
     if (l.depth_prior) l.depth_factor = tx.add_factor("lidar_depth", l.depth_prior, {VariableRef::variable(l.variable)});
   }
   const std::vector<VariableRef> refs = {
@@ -94,7 +95,7 @@ void StereoOdometry::observe(Landmark& l, KeyframeId kf, const cv::Point2f& pixe
   auto left = std::make_shared<ReprojectionFactor>(l.bearing, measured, rig_.left.k(), rig_.T_body_left,
                                                    rig_.T_body_left, o_.sigma_px);
   l.observations.push_back({kf, tx.add_factor("visual", left, refs), false});
-  if (stereo && o_.right_factors) {
+  if (stereo && o_.right_factors && gives_depth(*stereo)) {
     auto right = std::make_shared<ReprojectionFactor>(l.bearing, stereo->right_pixel, rig_.right.k(), rig_.T_body_left,
                                                       rig_.T_body_right(), o_.sigma_px);
     l.observations.push_back({kf, tx.add_factor("visual", right, refs), false});
@@ -103,14 +104,20 @@ void StereoOdometry::observe(Landmark& l, KeyframeId kf, const cv::Point2f& pixe
   l.last_pixel = pixel;
 }
 
+bool StereoOdometry::gives_depth(const StereoMatch& m) const {
+  return rig_.left.k().fx * rig_.baseline() >= o_.bearing_only_disparity * m.depth;
+}
+
 LandmarkId StereoOdometry::add_landmark(KeyframeId kf, const Eigen::Isometry3d& T_world_body, const NewPoint& p) {
   Landmark l;
   l.host = kf;
   l.bearing = Eigen::Vector3d(p.match.left_normalized.x(), p.match.left_normalized.y(), 1.0);
-  l.host_factor = std::make_shared<HostStereoFactor>(l.bearing, p.match.right_pixel, rig_.right.k(),
-                                                     rig_.T_left_right.inverse(), o_.sigma_px);
-  // Until a second keyframe sees it, the frames track against this depth: the one its first solve will give.
-  l.inverse_depth = best_fit_inverse_depth(*l.host_factor, 1.0 / p.match.depth);
+  auto host = std::make_shared<HostStereoFactor>(l.bearing, p.match.right_pixel, rig_.right.k(),
+                                                 rig_.T_left_right.inverse(), o_.sigma_px);
+  // Until a second keyframe sees it, the frames track against this depth: the one its first solve will give. A
+  // bearing-only landmark starts there too, but its solves take the depth from the other views.
+  l.inverse_depth = best_fit_inverse_depth(*host, 1.0 / p.match.depth);
+  if (gives_depth(p.match)) l.host_factor = std::move(host);
   l.world = LandmarkMap::world_point(l, T_world_body, rig_.T_body_left);
   l.descriptor = p.descriptor;
   l.last_keyframe = kf;

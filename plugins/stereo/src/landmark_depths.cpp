@@ -52,7 +52,7 @@ void StereoOdometry::attach_lidar_depths() {
     if (!z) continue;
     // Both depths, each weighted by its information: the host stereo factor's, linearized at its best fit.
     l->depth_prior = std::make_shared<InverseDepthPriorFactor>(z->depth, z->sigma);
-    const double info_stereo = host_information(*l->host_factor, l->inverse_depth);
+    const double info_stereo = l->host_factor ? host_information(*l->host_factor, l->inverse_depth) : 0.0;
     const double info_lidar = 1.0 / (l->depth_prior->sigma() * l->depth_prior->sigma());
     l->inverse_depth =
         (info_stereo * l->inverse_depth + info_lidar * l->depth_prior->inverse_depth()) / (info_stereo + info_lidar);

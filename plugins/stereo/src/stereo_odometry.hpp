@@ -35,6 +35,11 @@ struct OdometryOptions {
   double max_frame_gap = 2.0;        // s without images after which KLT's templates are too old: restart
   double max_residual_px = 3.0;      // px, observations worse than this after a solve are dropped
   bool right_factors = true;         // right-camera factors at observing keyframes
+  // px: a stereo match with less disparity gives no depth, only a bearing (its landmark's depth then comes from
+  // the views of other keyframes, or a lidar return). A disparity bias of a few tenths of a pixel, as KITTI's
+  // matches have, is a depth error of bias/disparity: the far points' depths would bias the scale the most, while
+  // their bearings still hold the rotation. 0: every match gives depth.
+  double bearing_only_disparity = 8;
   int grid_rows = 4, grid_cols = 12;
   // With a lidar: new landmarks take their depth from the sweep where its returns surround them (lidar_depth.hpp).
   bool lidar_depth = false;
@@ -100,6 +105,7 @@ class StereoOdometry {
   void observe(Landmark& l, KeyframeId kf, const cv::Point2f& pixel, const std::optional<StereoMatch>& stereo,
                Transaction& tx);
   LandmarkId add_landmark(KeyframeId kf, const Eigen::Isometry3d& T_world_body, const NewPoint& p);
+  bool gives_depth(const StereoMatch& m) const;  // its disparity is at least bearing_only_disparity
 
   // landmark_depths.cpp: lidar depths for a keyframe's new landmarks, taken at the next keyframe, when every sweep
   // around the first has come (a sweep stamped with its image may come after it).

@@ -75,6 +75,8 @@ const ParamTable<PluginOptions>& table() {
                         "PnP RANSAC iterations", 1, 100000)
           .real("max_residual", [](F o) -> double& { return o.odometry.max_residual_px; }, "px",
                 "observations with a larger residual after a solve are dropped", 0.1, 1000)
+          .real("bearing_only_disparity", [](F o) -> double& { return o.odometry.bearing_only_disparity; }, "px",
+                "a stereo match with less disparity gives its landmark a bearing only, no depth", 0, 1000)
           .boolean("right_factors", [](F o) -> bool& { return o.odometry.right_factors; },
                    "right-camera factors at every observing keyframe, not only the host")
           .integer<int>("grid_rows", [](F o) -> int& { return o.odometry.grid_rows; }, "cells",
