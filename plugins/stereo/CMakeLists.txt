@@ -35,8 +35,12 @@ if(LVIO_BUILD_TESTS)
     tests/test_feature_grid.cpp
     tests/test_euroc_moving.cpp
     tests/test_kitti_drive13.cpp
-    tests/test_tracking_loss.cpp)
+    tests/test_tracking_loss.cpp
+    tests/test_sim_disparity.cpp)
   target_include_directories(test_stereo PRIVATE tests)
+  # test_sim_disparity.cpp simulates its drive.
+  target_compile_definitions(test_stereo PRIVATE FUSION_SIM_EXE="$<TARGET_FILE:fusion_sim>")
+  add_dependencies(test_stereo fusion_sim)
   target_link_libraries(test_stereo PRIVATE lvio_stereo_frontend lvio_euroc_reader lvio_kitti_raw_reader
                         lvio_test_support GTest::gtest_main)
   gtest_discover_tests(test_stereo PROPERTIES TIMEOUT 300)
