@@ -68,9 +68,17 @@ WindowCopy FactorGraph::Impl::copy_window(const SolverSettings& settings, SolveR
   // A window's factors name a few dozen keyframe blocks tens of thousands of times, and variables a few times
   // each: the keyframe blocks go to a small sorted vector searched in place, the variables to one sorted once.
   std::vector<VariableRef> keyframe_blocks, variable_blocks;
+  // Factors in a row mostly name the same keyframe blocks as the one before (a landmark's views, a keyframe pair's
+  // lidar points): those are known already.
+  const std::vector<VariableRef>* previous = nullptr;
   auto note = [&](const std::vector<VariableRef>& refs) {
+    bool as_before = previous && previous->size() == refs.size();
+    for (std::size_t k = 0; as_before && k < refs.size(); ++k)
+      as_before = refs[k].kind != VariableRef::Kind::Keyframe || refs[k] == (*previous)[k];
+    previous = &refs;
     for (const VariableRef& r : refs) {
       if (r.kind == VariableRef::Kind::Keyframe) {
+        if (as_before) continue;
         auto at = std::lower_bound(keyframe_blocks.begin(), keyframe_blocks.end(), r);
         if (at == keyframe_blocks.end() || !(*at == r)) keyframe_blocks.insert(at, r);
       } else {
@@ -94,6 +102,7 @@ WindowCopy FactorGraph::Impl::copy_window(const SolverSettings& settings, SolveR
   // One pass over the window's entries, which sit in the factor map's nodes, each with its blocks in a vector of
   // its own: two dependent cache misses per factor, so the pass asks for entries and their blocks a few ahead.
   w.residuals.reserve(window.size());
+  w.refs.reserve(5 * window.size());  // a visual factor's five blocks, the most of any
   constexpr std::size_t kAhead = 8;
   for (std::size_t i = 0; i < window.size(); ++i) {
     if (i + 2 * kAhead < window.size()) __builtin_prefetch(window[i + 2 * kAhead].entry);
