@@ -218,11 +218,14 @@ void LidarOdometry::add_factors(KeyframeId id, Timestamp stamp, const Registrati
     return ctx_.diagnostics().warn("no_matches", "a scan matched nothing in the local map; no lidar factors");
   }
   // A corridor is one episode, however many keyframes it lasts: one warning when it starts, one with its span.
+  // A map of a single sweep, at the start, is thin whatever the scene: a registration against it is softened like
+  // any other (below), but its weakness is the map's, not a corridor's, and is not reported.
   if (reg.degenerate_directions > 0) ctx_.diagnostics().count("degenerate_scans");
-  ctx_.diagnostics().episode("degenerate", stamp, reg.degenerate_directions > 0,
-                             "registration unconstrained in " + std::to_string(reg.degenerate_directions) +
-                                 " direction(s) (smallest information " + std::to_string(reg.eigenvalues(0)) +
-                                 " per match); those directions down-weighted");
+  if (map_.keyframes().size() >= 2)
+    ctx_.diagnostics().episode("degenerate", stamp, reg.degenerate_directions > 0,
+                               "registration unconstrained in " + std::to_string(reg.degenerate_directions) +
+                                   " direction(s) (smallest information " + std::to_string(reg.eigenvalues(0)) +
+                                   " per match); those directions down-weighted");
   const std::vector<double> shares = degenerate_shares(reg, map_, map_poses(), o_.registration);
   std::vector<std::size_t> ground, surface;
   for (std::size_t i = 0; i < reg.correspondences.size(); ++i)
