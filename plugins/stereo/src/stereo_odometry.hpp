@@ -37,8 +37,8 @@ struct OdometryOptions {
   bool right_factors = true;         // right-camera factors at observing keyframes
   // px: a stereo match with less disparity gives no depth, only a bearing (its landmark's depth then comes from
   // the views of other keyframes, or a lidar return). A disparity bias of a few tenths of a pixel, as KITTI's
-  // matches have, is a depth error of bias/disparity: the far points' depths would bias the scale the most, while
-  // their bearings still hold the rotation. 0: every match gives depth.
+  // matches show against the Velodyne, is a depth error of bias/disparity: the far points' depths would bias the
+  // scale the most, while their bearings still hold the rotation. 0: every match gives depth.
   double bearing_only_disparity = 8;
   int grid_rows = 4, grid_cols = 12;
   // With a lidar: new landmarks take their depth from the sweep where its returns surround them (lidar_depth.hpp).
