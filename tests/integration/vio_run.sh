@@ -194,8 +194,10 @@ case "$case" in
     # a few ms off the camera-stamped ground truth, which is interpolated at their stamps.
     drive="$data/kitti_raw/2011_09_26/2011_09_26_drive_0013_sync"
     need "$drive/velodyne_points"
+    # A clean drive raises no degenerate warning (a registration against the one-sweep map at the start is not one).
     "${score[@]}" --config "$src/configs/kitti_raw_lidar_imu.yaml" --dataset "$drive" --out "$work/0013_lidar_imu" \
-      --gt-at-estimate --check 'ate_rmse_m<=0.3' --check 'counter:imu.initialized>=1' --check 'frames==60'
+      --gt-at-estimate --check 'ate_rmse_m<=0.3' --check 'counter:imu.initialized>=1' --check 'frames==60' \
+      --check 'warnings:lidar.degenerate==0'
     # The stereo+IMU run is vio_kitti_raw_0013's (a CTest fixture), on the same data.
     "${score[@]}" --config "$src/configs/kitti_raw_stereo_lidar_imu.yaml" --dataset "$drive" \
       --out "$work/0013_stereo_lidar_imu" --baseline "$work/0013_stereo_imu" \
