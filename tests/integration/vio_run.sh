@@ -101,7 +101,7 @@ case "$case" in
     # Issue 4 asks for an end-point drift <= 1 %; it is 2.8 % here, so the drift bound guards today's figure.
     # Stereo matches are 0.2-0.3 px short of the Velodyne's disparity: far points, under 8 px, keep their bearing
     # but give no depth (bearing_only_disparity). With every match's depth, as the baseline here: ATE 0.350 m,
-    # displacement ratio 1.019; bearing-only: 0.273 m, 1.013 (plugins/stereo/README.md). Over seven variants of
+    # displacement ratio 1.019; bearing-only: 0.273 m, 1.013 (plugins/stereo/README.md). Over six variants of
     # settings bearing-only was always the better: 0.25-0.33 m, ratio 1.012-1.016, against 0.35-0.38 m, 1.017-1.019.
     drive="$data/kitti_raw/2011_09_26/2011_09_26_drive_0013_sync"
     need "$drive/image_00"
