@@ -221,7 +221,7 @@ void LidarOdometry::add_factors(KeyframeId id, Timestamp stamp, const Registrati
   // A map of a single sweep, at the start, is thin whatever the scene: a registration against it is softened like
   // any other (below), but its weakness is the map's, not a corridor's, and is not reported.
   if (reg.degenerate_directions > 0) ctx_.diagnostics().count("degenerate_scans");
-  if (map_.keyframes().size() >= 2)
+  if (map_.size() >= 2)
     ctx_.diagnostics().episode("degenerate", stamp, reg.degenerate_directions > 0,
                                "registration unconstrained in " + std::to_string(reg.degenerate_directions) +
                                    " direction(s) (smallest information " + std::to_string(reg.eigenvalues(0)) +

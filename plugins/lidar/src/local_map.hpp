@@ -43,6 +43,7 @@ class LocalMap {
   void insert(KeyframeId id, const ScanFeatures& features);
   void replace(KeyframeId id, const ScanFeatures& features);  // no-op when the keyframe has left
   bool empty() const { return keyframes_.empty(); }
+  std::size_t size() const { return keyframes_.size(); }  // sweeps held
   std::vector<KeyframeId> keyframes() const;  // oldest first
   std::size_t point_count(FeatureKind kind) const;
   // `T_world_map[k]` is the current pose of keyframes()[k].

@@ -17,6 +17,7 @@
 #include "lvio/kitti_raw/kitti_raw_source.hpp"
 #include "lvio_test/source_harness.hpp"
 #include "lvio_test/temp_dir.hpp"
+#include "plugin_harness.hpp"
 #include "stereo_matcher.hpp"
 
 extern char** environ;
@@ -67,10 +68,6 @@ TEST(SimulatedStereo, DisparityAgreesWithTheDepthOfTheExactMotion) {
   const StereoMatcher matcher(rig, klt);
   const FeatureExtractor extractor;
   const std::vector<StampedPose> truth = source.ground_truth();
-  auto pose_at = [&](Timestamp t) {
-    auto it = std::find_if(truth.begin(), truth.end(), [t](const StampedPose& p) { return p.stamp == t; });
-    return it == truth.end() ? std::optional<Eigen::Isometry3d>{} : it->pose;
-  };
   struct Frame {
     Timestamp stamp;
     cv::Mat left, right;
@@ -83,9 +80,9 @@ TEST(SimulatedStereo, DisparityAgreesWithTheDepthOfTheExactMotion) {
   constexpr std::size_t kGap = 2;  // frames: 0.2 s, about 2 m
   std::vector<double> left_half, right_half;  // px, stereo disparity - fb / depth from motion
   for (std::size_t k = 0; k + kGap < frames.size(); ++k) {
-    const auto Pa = pose_at(frames[k].stamp), Pb = pose_at(frames[k + kGap].stamp);
+    const StampedPose *Pa = truth_at(truth, frames[k].stamp), *Pb = truth_at(truth, frames[k + kGap].stamp);
     ASSERT_TRUE(Pa && Pb) << "no ground-truth pose at a frame's stamp";
-    const Eigen::Isometry3d T_a_b = (*Pa * rig.T_body_left).inverse() * (*Pb * rig.T_body_left);
+    const Eigen::Isometry3d T_a_b = (Pa->pose * rig.T_body_left).inverse() * (Pb->pose * rig.T_body_left);
     std::vector<cv::Point2f> px;
     for (const auto& kp : extractor.extract(frames[k].left).keypoints) px.push_back(kp.pt);
     const Pyramid a = klt.pyramid(frames[k].left), b = klt.pyramid(frames[k + kGap].left);
