@@ -35,12 +35,11 @@ add_executable(lvio_core_tests
   test_diagnostics.cpp
   test_fusion_host.cpp)
 target_include_directories(lvio_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)  # core-internal classes
-target_link_libraries(lvio_core_tests PRIVATE lvio::core lvio::synthetic_messages GTest::gtest_main
+target_link_libraries(lvio_core_tests PRIVATE lvio::core lvio::synthetic_messages lvio_test_support GTest::gtest_main
                       nlohmann_json::nlohmann_json)
 target_compile_definitions(lvio_core_tests PRIVATE
   LVIO_TEST_PLUGIN_DIR="${LVIO_TEST_PLUGIN_DIR}"
   LVIO_PLUGIN_DIR="${CMAKE_LIBRARY_OUTPUT_DIRECTORY}"
-  LVIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   LVIO_FUSION_HOST="$<TARGET_FILE:fusion_host>")
 add_dependencies(lvio_core_tests lvio_synthetic lvio_odometry lvio_position_prior fusion_host
                  lvio_wrong_abi lvio_throws_on_configure lvio_misnamed lvio_no_entry)

@@ -1,6 +1,5 @@
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -12,6 +11,8 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+
+#include "lvio_test/process.hpp"
 
 namespace {
 namespace fs = std::filesystem;
@@ -157,20 +158,13 @@ TEST_F(FusionHost, FramesWithoutAnyKeyframeFailTheRun) {
 // is and the outputs cover what was read.
 TEST_F(FusionHost, AnInterruptWritesTheOutputsForWhatWasRead) {
   const std::string out = out_.string();
-  std::vector<std::string> args = {LVIO_FUSION_HOST, demo_, "--rate", "1", "--quiet", "--output", out};
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  ASSERT_EQ(posix_spawn(&pid, LVIO_FUSION_HOST, nullptr, nullptr, argv.data(), environ), 0);
+  const pid_t pid = lvio::test::spawn({LVIO_FUSION_HOST, demo_, "--rate", "1", "--quiet", "--output", out});
+  ASSERT_GT(pid, 0);
   // The output folder exists once the run is about to start; 60 s of data at real time: about 1.5 s of it is read.
   for (int i = 0; i < 200 && !fs::exists(out_); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   kill(pid, SIGINT);
-  int status = 0;
-  ASSERT_EQ(waitpid(pid, &status, 0), pid);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 130);
+  EXPECT_EQ(lvio::test::wait_exit_code(pid), 130);
   const auto summary = nlohmann::json::parse(std::ifstream(out_ / "summary.json"));
   EXPECT_EQ(summary["interrupted"], true);
   const std::size_t frames = summary["frames"];

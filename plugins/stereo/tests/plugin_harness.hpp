@@ -1,5 +1,6 @@
 #pragma once
 // The stereo plugin under lvio_test's PluginHarness, and ground-truth helpers of the stereo tests.
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <map>
@@ -17,6 +18,12 @@ class PluginHarness : public lvio::test::PluginHarness<StereoPlugin> {
   explicit PluginHarness(Calibration cal, SolverSettings settings = {})
       : lvio::test::PluginHarness<StereoPlugin>(std::move(cal), settings, "stereo") {}
 };
+
+// The upper median (the middle value, or the larger of the two middle ones); v must not be empty.
+inline double median(std::vector<double> v) {
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
 
 // The ground-truth pose nearest a stamp, if one is within `tolerance_s`.
 inline const StampedPose* truth_at(const std::vector<StampedPose>& truth, Timestamp stamp, double tolerance_s = 0.006) {

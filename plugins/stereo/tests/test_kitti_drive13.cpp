@@ -30,11 +30,6 @@ struct Drive {
 
 cv::Mat wrap(const Image& im) { return cv::Mat(im.height, im.width, CV_8UC1, const_cast<std::uint8_t*>(im.pixels.data())); }
 
-double median(std::vector<double> v) {
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
-  return v[v.size() / 2];
-}
-
 // The scan's depth at each left-image pixel: the nearest return projecting into it (a sparse z-buffer). With the
 // car's `speed` (m/s, straight ahead along the scanner's x), each return is first brought to the image's time: the
 // HDL-64 spins clockwise seen from above and the camera fires as it faces forward, so a return at azimuth phi (left

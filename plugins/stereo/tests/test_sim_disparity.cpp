@@ -5,8 +5,6 @@
 // the disparity 0.2-0.3 px short; on the simulator the same projection is off by 0.1-0.25 px itself, which is why
 // this test uses motion instead.
 #include <gtest/gtest.h>
-#include <spawn.h>
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -15,32 +13,19 @@
 
 #include "feature_extractor.hpp"
 #include "lvio/kitti_raw/kitti_raw_source.hpp"
+#include "lvio_test/process.hpp"
 #include "lvio_test/source_harness.hpp"
 #include "lvio_test/temp_dir.hpp"
 #include "plugin_harness.hpp"
 #include "stereo_matcher.hpp"
-
-extern char** environ;
 
 namespace lvio::stereo::test {
 namespace {
 
 // fusion_sim's built-in loop needs no data from ../shared.
 bool simulate(const std::string& out, int frames) {
-  std::vector<std::string> args = {FUSION_SIM_EXE, "--trajectory", "loop", "--frames", std::to_string(frames),
-                                   "--without", "lidar", "--quiet", "--out", out};
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid;
-  if (posix_spawn(&pid, FUSION_SIM_EXE, nullptr, nullptr, argv.data(), environ) != 0) return false;
-  int status = 0;
-  return waitpid(pid, &status, 0) == pid && WIFEXITED(status) && WEXITSTATUS(status) == 0;
-}
-
-double median(std::vector<double> v) {
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
-  return v[v.size() / 2];
+  return lvio::test::run({FUSION_SIM_EXE, "--trajectory", "loop", "--frames", std::to_string(frames), "--without",
+                          "lidar", "--quiet", "--out", out}) == 0;
 }
 
 cv::Mat grey(const Image& im) {

@@ -1,8 +1,6 @@
 // The written drive: KITTI raw formats, counts and stamps, drops, determinism, the command line.
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <chrono>
@@ -14,6 +12,7 @@
 
 #include "lvio/kitti_raw/kitti_raw_source.hpp"
 #include "lvio/trajectory_io.hpp"
+#include "lvio_test/process.hpp"
 #include "lvio_test/source_harness.hpp"
 #include "oxts.hpp"
 #include "sim_fixture.hpp"
@@ -254,18 +253,13 @@ TEST(Output, AnInterruptedDriveIsMarkedAndRefused) {
   EXPECT_FALSE(std::filesystem::exists(done.dir + drive + "/INCOMPLETE"));
 
   const std::string out = test::temp_root() + "/cut";
-  std::vector<std::string> args = {FUSION_SIM_EXE, "--trajectory", "loop", "--frames", "3000", "--quiet", "--out", out};
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  ASSERT_EQ(posix_spawn(&pid, FUSION_SIM_EXE, nullptr, nullptr, argv.data(), environ), 0);
+  const pid_t pid = lvio::test::spawn({FUSION_SIM_EXE, "--trajectory", "loop", "--frames", "3000", "--quiet", "--out", out});
+  ASSERT_GT(pid, 0);
   for (int i = 0; i < 400 && !std::filesystem::exists(out + drive + "/INCOMPLETE"); ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   std::this_thread::sleep_for(std::chrono::milliseconds(500));  // into the frames
   kill(pid, SIGINT);
-  int status = 0;
-  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  lvio::test::wait_exit_code(pid);
   ASSERT_TRUE(std::filesystem::exists(out + drive + "/INCOMPLETE"));
   lvio::test::SourceHarness harness;
   kitti_raw::KittiRawSource source;
