@@ -163,15 +163,20 @@ case "$case" in
     ;;
   lidar_sim_faults)
     # 10 s of featureless walled corridor from 10 s (two turns and a climb): the estimate must not run off along
-    # it, and the lidar reports the sweeps whose surfaces leave a direction unconstrained.
+    # it, and the lidar reports the sweeps whose surfaces leave a direction unconstrained. Its forward error over
+    # 1 s is twice the clean drive's there, but only 1-3 registrations fall under the per-match threshold; the
+    # corridor measure (the axis known 4 times worse than across it) reports 11.5-18 s (lidar) and 14.5-18 s
+    # (lidar + IMU), from 11 and 14 keyframes (docs/benchmarks.md, twelfth session).
     need "$data/kitti_odometry/poses/00.txt"
     sim corridor --frames 300 --lidar-degenerate 10:20
     "${score[@]}" --config "$src/configs/sim_lidar_imu.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
       --out "$work/corridor_lidar_imu" --check 'ate_rmse_m<=0.5' --check 'frames==300' \
-      --check 'counter:lidar.degenerate_scans>=1' --check 'episodes:lidar.degenerate>=1'
+      --check 'counter:lidar.degenerate_scans>=1' --check 'episodes:lidar.degenerate>=1' \
+      --check 'counter:lidar.corridor_scans>=6'
     "${score[@]}" --config "$src/configs/sim_lidar.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
       --out "$work/corridor_lidar" --check 'ate_rmse_m<=0.5' --check 'frames==300' \
-      --check 'counter:lidar.degenerate_scans>=1' --check 'episodes:lidar.degenerate>=1'
+      --check 'counter:lidar.degenerate_scans>=1' --check 'episodes:lidar.degenerate>=1' \
+      --check 'counter:lidar.corridor_scans>=8'
     # A straight, level 272 m corridor (3-37 s of a straight drive at 8 m/s): its middle is degenerate along the
     # axis for the lidar, which must say so for most of it, in one episode (one warning, not one per keyframe), and
     # lidar + IMU must not run off.
@@ -235,7 +240,8 @@ case "$case" in
     sim fm_clean --frames 300
     for cfg in sim_stereo_imu sim_stereo_lidar_imu sim_lidar_imu; do
       "${score[@]}" --config "$src/configs/$cfg.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
-        --out "$work/fm_clean_$cfg" --check 'missing_poses==0' --check 'frames==300'
+        --out "$work/fm_clean_$cfg" --check 'missing_poses==0' --check 'frames==300' \
+        --check 'episodes:lidar.degenerate==0'
     done
     fm camera1 sim_stereo_imu 1.7 --check 'warnings:stream.stereo.silent==1' --check 'predicted_frames==10'
     fm camera3 sim_stereo_imu 1.7 --check 'warnings:stream.stereo.silent==1' --check 'warnings:stereo.image_gap==1'

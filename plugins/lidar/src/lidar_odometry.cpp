@@ -220,12 +220,26 @@ void LidarOdometry::add_factors(KeyframeId id, Timestamp stamp, const Registrati
   // A corridor is one episode, however many keyframes it lasts: one warning when it starts, one with its span.
   // A map of a single sweep, at the start, is thin whatever the scene: a registration against it is softened like
   // any other (below), but its weakness is the map's, not a corridor's, and is not reported.
+  // A corridor's walls can hold enough information per match that no direction is degenerate by the threshold,
+  // while the axis is still known many times worse than the cross direction: that is reported too.
   if (reg.degenerate_directions > 0) ctx_.diagnostics().count("degenerate_scans");
+  const double anisotropy = 1.0 / std::sqrt(std::max(reg.horizontal_ratio, 1e-12));
+  if (anisotropy >= o_.corridor_anisotropy) {
+    ctx_.diagnostics().count("corridor_scans");
+    if (!anisotropic_since_) anisotropic_since_ = stamp;
+  } else {
+    anisotropic_since_.reset();
+  }
+  const bool corridor = anisotropic_since_ && to_seconds(stamp - *anisotropic_since_) >= o_.corridor_duration;
   if (map_.size() >= 2)
-    ctx_.diagnostics().episode("degenerate", stamp, reg.degenerate_directions > 0,
-                               "registration unconstrained in " + std::to_string(reg.degenerate_directions) +
-                                   " direction(s) (smallest information " + std::to_string(reg.eigenvalues(0)) +
-                                   " per match); those directions down-weighted");
+    ctx_.diagnostics().episode(
+        "degenerate", stamp, reg.degenerate_directions > 0 || corridor,
+        reg.degenerate_directions > 0
+            ? "registration unconstrained in " + std::to_string(reg.degenerate_directions) +
+                  " direction(s) (smallest information " + std::to_string(reg.eigenvalues(0)) +
+                  " per match); those directions down-weighted"
+            : "a corridor: the lidar fixes one horizontal direction " + format_number(std::round(anisotropy * 10) / 10) +
+                  " times less precisely than the other");
   const std::vector<double> shares = degenerate_shares(reg, map_, map_poses(), o_.registration);
   std::vector<std::size_t> ground, surface;
   for (std::size_t i = 0; i < reg.correspondences.size(); ++i)

@@ -25,6 +25,11 @@ struct OdometryOptions {
   std::size_t max_ground_factors = 200;   // per keyframe, spread evenly over the matches
   std::size_t max_surface_factors = 600;  // per keyframe
   double min_degenerate_weight = 0.05;    // floor of a factor's weight along a degenerate direction
+  // A corridor is reported (episode "degenerate") when the registrations fix one horizontal direction this many
+  // times less precisely (standard deviation) than the other, for at least corridor_duration. Shorter stretches
+  // are bridged by the motion prior or the IMU.
+  double corridor_anisotropy = 4;
+  double corridor_duration = 0.5;  // s
   double scan_tolerance = 0.05;     // s: a scan whose stamp is this close to a keyframe's is that keyframe's scan
   double scan_buffer = 1.0;         // s: scans kept for keyframes whose events come after them
   // never: only attach scans to other plugins' keyframes; always: a keyframe every keyframe_interval from the
@@ -76,6 +81,7 @@ class LidarOdometry {
   // first brings it up to the graph's keyframes.
   mutable PoseHistory history_;
   std::optional<Timestamp> first_scan_;
+  std::optional<Timestamp> anisotropic_since_;  // the first of the current run of corridor-like registrations
   std::optional<Timestamp> last_clock_;
   bool filling_in_ = false;  // when_idle: making keyframes while the idle clock is silent
   struct Undeskewed {

@@ -49,6 +49,11 @@ const ParamTable<OdometryOptions>& table() {
                         "Gauss-Newton iterations per registration step", 1, 1000)
           .real("degeneracy_threshold", [](F o) -> double& { return o.registration.degeneracy_threshold; }, "",
                 "information per match (rotations as displacement at 10 m) below which a direction is degenerate", 0, 1e6)
+          .real("corridor_anisotropy", &O::corridor_anisotropy, "",
+                "report a corridor when one horizontal direction is this many times less precise (standard "
+                "deviation) than the other in the registrations",
+                1, 1e6)
+          .real("corridor_duration", &O::corridor_duration, "s", "for at least this long", 0, 3600)
           .real("ground_sigma", &O::ground_sigma, "m", "point-to-plane noise of ground factors", 1e-4, 100)
           .real("surface_sigma", &O::surface_sigma, "m", "point-to-plane noise of surface factors", 1e-4, 100)
           .integer("max_ground_factors", &O::max_ground_factors, "factors", "ground factors per keyframe (0: no limit)", 0, 1000000)

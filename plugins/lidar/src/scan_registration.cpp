@@ -132,7 +132,8 @@ void solve_step(const Problem& problem, FeatureKind kind, const std::vector<Eige
 
 int analyse_degeneracy(const std::vector<Correspondence>& correspondences, const LocalMap& map,
                        const std::vector<Eigen::Isometry3d>& T_world_map, const Eigen::Isometry3d& T_world_scan,
-                       const RegistrationOptions& options, Vector6& eigenvalues, Matrix6& eigenvectors) {
+                       const RegistrationOptions& options, Vector6& eigenvalues, Matrix6& eigenvectors,
+                       double* horizontal_ratio) {
   const Problem problem(map, T_world_map, nullptr, options);
   Matrix6 H;
   Vector6 g;
@@ -140,7 +141,15 @@ int analyse_degeneracy(const std::vector<Correspondence>& correspondences, const
   if (n == 0) {
     eigenvalues.setZero();
     eigenvectors.setIdentity();
+    if (horizontal_ratio) *horizontal_ratio = 0;
     return 6;
+  }
+  if (horizontal_ratio) {
+    const Eigen::Matrix3d level = Eigen::Quaterniond::FromTwoVectors(options.world_up, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const Eigen::Matrix2d Ht = (level * H.bottomRightCorner<3, 3>() * level.transpose()).topLeftCorner<2, 2>();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> horizontal(Ht);
+    const double strong = horizontal.eigenvalues()(1);
+    *horizontal_ratio = strong > 0 ? std::max(0.0, horizontal.eigenvalues()(0)) / strong : 0.0;
   }
   const Eigen::SelfAdjointEigenSolver<Matrix6> eig(H / static_cast<double>(n));
   eigenvalues = eig.eigenvalues();
@@ -204,7 +213,7 @@ RegistrationResult register_scan(const ScanFeatures& scan, const LocalMap& map,
   const std::size_t n = res.correspondences.size();
   res.rms = n ? std::sqrt(sq / static_cast<double>(n)) : 0;
   res.degenerate_directions = analyse_degeneracy(res.correspondences, map, T_world_map, res.T_world_scan, options,
-                                                 res.eigenvalues, res.eigenvectors);
+                                                 res.eigenvalues, res.eigenvectors, &res.horizontal_ratio);
   return res;
 }
 

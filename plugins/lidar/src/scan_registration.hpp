@@ -50,6 +50,10 @@ struct RegistrationResult {
   Eigen::Matrix<double, 6, 1> eigenvalues = Eigen::Matrix<double, 6, 1>::Zero();
   Eigen::Matrix<double, 6, 6> eigenvectors = Eigen::Matrix<double, 6, 6>::Identity();  // columns
   int degenerate_directions = 0;  // eigenvalues below the threshold
+  // The translation information along the weaker horizontal direction over that along the stronger (about
+  // options.world_up): near 0 in a corridor, whose walls fix the position across it and nothing along it, however
+  // many matches there are and however noisy they are.
+  double horizontal_ratio = 1;
   bool coarse = false;            // the prediction was far off: a coarse pass ran first
 };
 
@@ -59,11 +63,12 @@ RegistrationResult register_scan(const ScanFeatures& scan, const LocalMap& map,
                                  const RegistrationOptions& options);
 
 // The same information analysis for any set of correspondences at a pose (the plugin re-runs it on the window's
-// factors). Returns the number of degenerate directions and fills eigenvalues/eigenvectors.
+// factors). Returns the number of degenerate directions and fills eigenvalues/eigenvectors (and the
+// RegistrationResult::horizontal_ratio when asked).
 int analyse_degeneracy(const std::vector<Correspondence>& correspondences, const LocalMap& map,
                        const std::vector<Eigen::Isometry3d>& T_world_map, const Eigen::Isometry3d& T_world_scan,
                        const RegistrationOptions& options, Eigen::Matrix<double, 6, 1>& eigenvalues,
-                       Eigen::Matrix<double, 6, 6>& eigenvectors);
+                       Eigen::Matrix<double, 6, 6>& eigenvectors, double* horizontal_ratio = nullptr);
 
 // Per correspondence of `reg`, the share of its information that lies along reg's degenerate directions, in
 // [0, 1]; all zero when the registration is well conditioned.

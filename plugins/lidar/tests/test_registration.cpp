@@ -187,6 +187,47 @@ TEST(Registration, ACorridorIsReportedDegenerateAndItsAxisKeepsThePrediction) {
   const std::vector<double> shares = degenerate_shares(r, map, {Eigen::Isometry3d::Identity()}, RegistrationOptions{});
   ASSERT_EQ(shares.size(), r.correspondences.size());
   for (double s : shares) EXPECT_LT(s, 0.2) << "walls and floor say nothing along the corridor";
+  EXPECT_LT(r.horizontal_ratio, 0.01);
+}
+
+// The same corridor with a small wall across it 15 m ahead: its few matches fix the axis well enough for the
+// per-match threshold, but the axis is still known many times worse than the cross direction (horizontal_ratio,
+// which the plugin reports as a corridor). A corner of two walls as long as each other is known as well both ways.
+TEST(Registration, AFewPointsAcrossACorridorLeaveItsAxisFarWeakerThanTheCrossDirection) {
+  auto with_end_wall = [](const Eigen::Isometry3d& T_world_body, double grid_offset) {
+    ScanFeatures f = corridor(T_world_body, grid_offset);
+    const Eigen::Isometry3d T_body_world = T_world_body.inverse();
+    for (double y = -1.0 + grid_offset; y < 1.0; y += 0.3)
+      for (double h = -1.5 + grid_offset; h < 0.5; h += 0.3) f.surface.push_back(T_body_world * Eigen::Vector3d(15.0, y, h));
+    return f;
+  };
+  const Eigen::Isometry3d truth = pose(0, 0, 1.0, {0.5, 0.1, 0.02});
+  LocalMap map(3);
+  map.insert(1, with_end_wall(Eigen::Isometry3d::Identity(), 0.0));
+  const RegistrationResult r = register_scan(with_end_wall(truth, 0.15), map, {Eigen::Isometry3d::Identity()},
+                                             Eigen::Isometry3d::Identity(), RegistrationOptions{});
+  EXPECT_EQ(r.degenerate_directions, 0) << "smallest information per match " << r.eigenvalues(0);
+  EXPECT_LT(r.horizontal_ratio, 1.0 / 16) << "an axis known 4 times worse than the cross direction";
+  EXPECT_NEAR(r.T_world_scan.translation().x(), 0.5, 0.02) << "the end wall fixes the axis";
+
+  auto corner = [](const Eigen::Isometry3d& T_world_body, double grid_offset) {
+    ScanFeatures f;
+    const Eigen::Isometry3d T_body_world = T_world_body.inverse();
+    for (double a = -10 + grid_offset; a < 10; a += 0.3)
+      for (double h = -1.5 + grid_offset; h < 2; h += 0.3) {
+        f.surface.push_back(T_body_world * Eigen::Vector3d(a, 8.0, h));
+        f.surface.push_back(T_body_world * Eigen::Vector3d(12.0, a, h));
+      }
+    for (double x = -10 + grid_offset; x < 10; x += 0.6)
+      for (double y = -6 + grid_offset; y < 6; y += 0.6) f.ground.push_back(T_body_world * Eigen::Vector3d(x, y, -1.7));
+    return f;
+  };
+  LocalMap open(3);
+  open.insert(1, corner(Eigen::Isometry3d::Identity(), 0.0));
+  const RegistrationResult c = register_scan(corner(truth, 0.15), open, {Eigen::Isometry3d::Identity()},
+                                             Eigen::Isometry3d::Identity(), RegistrationOptions{});
+  EXPECT_EQ(c.degenerate_directions, 0);
+  EXPECT_GT(c.horizontal_ratio, 0.5);
 }
 
 }  // namespace
