@@ -51,8 +51,8 @@ struct RegistrationResult {
   Eigen::Matrix<double, 6, 6> eigenvectors = Eigen::Matrix<double, 6, 6>::Identity();  // columns
   int degenerate_directions = 0;  // eigenvalues below the threshold
   // The translation information along the weaker horizontal direction over that along the stronger (about
-  // options.world_up): near 0 in a corridor, whose walls fix the position across it and nothing along it, however
-  // many matches there are and however noisy they are.
+  // options.world_up): near 0 in a corridor, whose walls fix the position across it and nothing along it,
+  // however many matches there are.
   double horizontal_ratio = 1;
   bool coarse = false;            // the prediction was far off: a coarse pass ran first
 };
