@@ -166,7 +166,7 @@ case "$case" in
     # it, and the lidar reports the sweeps whose surfaces leave a direction unconstrained. Its forward error over
     # 1 s is twice the clean drive's there, but only 1-3 registrations fall under the per-match threshold; the
     # corridor measure (the axis known 4 times worse than across it) reports 11.5-18 s (lidar) and 13.5-18 s
-    # (lidar + IMU), from 11 and 14 keyframes (docs/benchmarks.md, twelfth session).
+    # (lidar + IMU), from 14 and 11 keyframes (docs/benchmarks.md, twelfth session).
     need "$data/kitti_odometry/poses/00.txt"
     sim corridor --frames 300 --lidar-degenerate 10:20
     "${score[@]}" --config "$src/configs/sim_lidar_imu.yaml" --dataset "$sim_drive" --gt "$sim_truth" \
