@@ -2,7 +2,9 @@
 set(LVIO_TEST_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/test_plugins)
 set(_faults wrong_abi throws_on_configure misnamed no_entry null_factory throws_on_describe frames_only)
 set(_i 1)
+set(_fault_targets "")
 foreach(name ${_faults})
+  list(APPEND _fault_targets lvio_${name})
   add_library(lvio_${name} MODULE plugins/faulty_plugins.cpp)
   target_compile_definitions(lvio_${name} PRIVATE FAULT=${_i})
   target_link_libraries(lvio_${name} PRIVATE lvio::core)
@@ -41,8 +43,7 @@ target_compile_definitions(lvio_core_tests PRIVATE
   LVIO_TEST_PLUGIN_DIR="${LVIO_TEST_PLUGIN_DIR}"
   LVIO_PLUGIN_DIR="${CMAKE_LIBRARY_OUTPUT_DIRECTORY}"
   LVIO_FUSION_HOST="$<TARGET_FILE:fusion_host>")
-add_dependencies(lvio_core_tests lvio_synthetic lvio_odometry lvio_position_prior fusion_host
-                 lvio_wrong_abi lvio_throws_on_configure lvio_misnamed lvio_no_entry)
+add_dependencies(lvio_core_tests lvio_synthetic lvio_odometry lvio_position_prior fusion_host ${_fault_targets})
 gtest_discover_tests(lvio_core_tests PROPERTIES TIMEOUT 120)
 
 # The sources' headers compile without the factor graph and Ceres.
