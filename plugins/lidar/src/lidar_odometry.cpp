@@ -44,7 +44,7 @@ ScanFeatures LidarOdometry::features_of(const Scan& scan, Timestamp reference, b
   ScopedTimer timer(ctx_.diagnostics(), "features");
   // Ground segmentation needs "up" as z: features are extracted in a level frame L (body rotated so that body_up
   // is z, e.g. KITTI odometry's cam0 body with y down) and brought back to the body frame.
-  const Eigen::Matrix3d R_level_body = Eigen::Quaterniond::FromTwoVectors(o_.body_up, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3d R_level_body = level_rotation(o_.body_up);
   Eigen::Isometry3d T_level_body = Eigen::Isometry3d::Identity();
   T_level_body.linear() = R_level_body;
   bool predicted = false;

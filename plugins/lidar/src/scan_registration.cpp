@@ -105,7 +105,7 @@ void solve_step(const Problem& problem, FeatureKind kind, const std::vector<Eige
     problem.normal_equations(cs, T, H, g);
     // Into the level frame, whose z is the world's up: that is where roll, pitch and z are the ground's axes.
     Matrix6 B = Matrix6::Zero();
-    const Eigen::Matrix3d level = Eigen::Quaterniond::FromTwoVectors(o.world_up, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const Eigen::Matrix3d level = level_rotation(o.world_up);
     B.topLeftCorner<3, 3>() = level;
     B.bottomRightCorner<3, 3>() = level;
     H = B * H * B.transpose();
@@ -145,7 +145,7 @@ int analyse_degeneracy(const std::vector<Correspondence>& correspondences, const
     return 6;
   }
   if (horizontal_ratio) {
-    const Eigen::Matrix3d level = Eigen::Quaterniond::FromTwoVectors(options.world_up, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const Eigen::Matrix3d level = level_rotation(options.world_up);
     const Eigen::Matrix2d Ht = (level * H.bottomRightCorner<3, 3>() * level.transpose()).topLeftCorner<2, 2>();
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> horizontal(Ht);
     const double strong = horizontal.eigenvalues()(1);

@@ -25,6 +25,11 @@ struct RegistrationOptions {
   MatchOptions match;
 };
 
+// The rotation taking `up` to +z: into the level frame, where roll, pitch and z are the ground's axes.
+inline Eigen::Matrix3d level_rotation(const Eigen::Vector3d& up) {
+  return Eigen::Quaterniond::FromTwoVectors(up, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+}
+
 // At most `limit` elements of `v`, evenly spread over it (all of them when `limit` is 0).
 template <class T>
 std::vector<T> spread_evenly(const std::vector<T>& v, std::size_t limit) {

@@ -1,6 +1,7 @@
 // The written drive: KITTI raw formats, counts and stamps, drops, determinism, the command line.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/wait.h>
 
 #include <algorithm>
 #include <chrono>
@@ -259,7 +260,8 @@ TEST(Output, AnInterruptedDriveIsMarkedAndRefused) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   std::this_thread::sleep_for(std::chrono::milliseconds(500));  // into the frames
   kill(pid, SIGINT);
-  lvio::test::wait_exit_code(pid);
+  int status = 0;  // killed by the signal, so only the wait itself is checked
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
   ASSERT_TRUE(std::filesystem::exists(out + drive + "/INCOMPLETE"));
   lvio::test::SourceHarness harness;
   kitti_raw::KittiRawSource source;
